@@ -1,0 +1,1 @@
+"""Benchmark functions, one module per subsystem; `python -m hfo_sim.bench` runs them all."""

@@ -1,0 +1,1 @@
+"""hfo_sim/grid."""
