@@ -90,3 +90,18 @@ RESET_OFFSETS = ((-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2),
 RESET_SCALE = 10.5
 RESET_CLAMP_X = (-0.1, 52.5)
 RESET_CLAMP_Y = 27.2
+
+# --- simulator model choices (not server parameters; see hfo_sim/physics.py) ----
+NET_SEGMENT_RADIUS = 0.02         # thickness (half) of the static goal-net segments
+BALL_MASS = 0.45                  # kg; only the ball/player mass ratio matters for collisions
+PLAYER_MASS = 70.0
+ELASTICITY_BALL = 1.0             # pymunk multiplies the two shapes' elasticities
+ELASTICITY_POST = 0.6             # ball off a post: restitution 0.6
+ELASTICITY_NET = 0.2              # ball into the net: restitution 0.2
+ELASTICITY_PLAYER = 0.1           # ball off a player: restitution 0.1 (rcssserver reverses at -0.1)
+COLLISION_SLOP = 0.005            # m of overlap pymunk tolerates (its default 0.1 is a ball's size)
+SUBSTEP_DISP_BALL_POST = 0.1      # max relative displacement per sub-step, ball v post / net
+SUBSTEP_DISP_BALL_PLAYER = 0.25   # ball v player (radius sum 0.385)
+SUBSTEP_DISP_PLAYER_PLAYER = 0.3  # player v player (radius sum 0.6) and player v net
+MAX_SUBSTEPS = 64
+OFFENSE_ON_BALL_GAP = 0.1         # m between the surfaces of the ball and the player placed behind it

@@ -1,0 +1,170 @@
+"""Gymnasium environment: one learning attacker against the goalkeeper in Half Field Offense.
+
+Registered as ``hfo_sim/HFO-v0`` (``gymnasium.make("hfo_sim/HFO-v0", offense=2)``).
+
+## Description
+
+Half Field Offense (Hausknecht et al., 2016) on the simulator of
+:class:`hfo_sim.game.HFOGame`: ``offense`` attackers (1 to 4) try to score on
+the goal at x = +52.5 m against a goalkeeper. Attacker 0 is the learner; the
+other attackers (if any) play the scripted ball policy named by
+``teammate_policy`` (a key of :data:`hfo_sim.policies.POLICIES`, default
+``"scripted"``) whenever they can kick. Off the ball every attacker plays the
+automatic MOVE behaviour. As in the HFO platform, the learner decides only when
+it can kick: one ``step`` is one decision (a macro-action) followed by as many
+100 ms cycles as it takes until attacker 0 can kick again or the trial ends.
+
+## Action Space
+
+``Discrete(4)``: the ball actions of :class:`hfo_sim.constants.Action`:
+
+| num | action    |
+|-----|-----------|
+| 0   | SHOOT     |
+| 1   | PASS_NEAR |
+| 2   | PASS_FAR  |
+| 3   | DRIBBLE   |
+
+## Observation Space
+
+``Box(-1, 1, (6,), float64)``: the six HFO features of attacker 0
+(:mod:`hfo_sim.features`): able_to_kick, goal_centre_proximity,
+goal_centre_angle, goal_opening_angle, teammate1 (nearest) and teammate2
+(farthest) goal opening angle. A missing teammate's value is -1.
+
+## Rewards
+
+Shared by the team, given at the end of the trial: +1 GOAL, -1
+CAPTURED_BY_DEFENSE, -1 OUT_OF_BOUNDS, 0 OUT_OF_TIME; 0 at every other step.
+
+## Starting State
+
+The HFO trial reset (SPEC section 1): the ball uniform in x in [0, 10.5],
+y in [-27.2, 27.2], the attackers spread around it, the keeper at the goal
+centre; then MOVE cycles (and the teammates' decisions) run until attacker 0
+can kick. If the trial ends before that (a teammate scores, loses the ball, or
+time runs out), the environment silently resets again with the next trial seed
+drawn from its generator (so ``reset`` always returns a state where attacker 0
+can kick).
+
+## Episode End
+
+- Termination: GOAL, CAPTURED_BY_DEFENSE (the keeper catches or holds the ball),
+  OUT_OF_BOUNDS (the ball leaves the attacking half anywhere but the goal).
+- Truncation: OUT_OF_TIME (more than ``frames_per_trial`` cycles, or nobody
+  touched the ball for ``untouched_time`` cycles).
+
+## Info
+
+``info["status"]``: the :class:`hfo_sim.constants.Status` name; ``info["cycles"]``:
+cycles simulated by this ``step`` (by ``reset``: cycles run up to the first decision).
+
+## Arguments
+
+``offense`` (1-4, default 1), ``teammate_policy`` (default ``"scripted"``),
+and, passed to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
+``untouched_time`` (100), ``deterministic`` (True: no server noise),
+``offense_on_ball`` (False). ``render_mode``: only ``None`` (no rendering).
+
+Determinism: ``reset(seed=s)`` seeds ``self.np_random``, which draws every trial
+seed and every random choice of the scripted teammates.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import gymnasium as gym
+from gymnasium import spaces
+
+from hfo_sim.constants import Action, Status
+from hfo_sim.game import HFOGame
+from hfo_sim.policies import POLICIES
+
+__all__ = ["HFOEnv", "MAX_RESET_ATTEMPTS"]
+
+#: reset gives up (RuntimeError) after this many trials that all ended before attacker 0 could kick.
+MAX_RESET_ATTEMPTS = 1000
+_SEED_HIGH = 2 ** 63 - 1
+
+
+class HFOEnv(gym.Env):
+    """One learning attacker (attacker 0) with scripted teammates against the keeper; see the module docstring."""
+
+    metadata = {"render_modes": [], "render_fps": 10}
+
+    def __init__(self, offense: int = 1, keeper=None, teammate_policy: str = "scripted",
+                 frames_per_trial: int = 200, untouched_time: int = 100, deterministic: bool = True,
+                 offense_on_ball: bool = False, render_mode: str | None = None):
+        if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
+            raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
+        if teammate_policy not in POLICIES:
+            raise ValueError(f"teammate_policy must be one of {sorted(POLICIES)}, got {teammate_policy!r}")
+        if render_mode is not None:
+            raise ValueError(f"render_mode must be None (HFOEnv does not render), got {render_mode!r}")
+        self.render_mode = None
+        self.offense = int(offense)
+        self.teammate_policy = teammate_policy
+        self._policy = POLICIES[teammate_policy]
+        self.game = HFOGame(offense=self.offense, keeper=keeper, frames_per_trial=frames_per_trial,
+                            untouched_time=untouched_time, deterministic=deterministic,
+                            offense_on_ball=offense_on_ball)
+        self.observation_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
+        self.action_space = spaces.Discrete(4)
+        self._ready = False
+
+    # -- internals ---------------------------------------------------------------
+    def _advance(self, first_action: int | None) -> tuple[float, int]:
+        """Play the pending decisions (attacker 0's is first_action) until attacker 0 decides or the end."""
+        game = self.game
+        policy = self._policy
+        rng = self.np_random
+        reward = 0.0
+        cycles = 0
+        while not game.done:
+            deciders = game.deciders()
+            if first_action is None and 0 in deciders:
+                break
+            actions = []
+            for i in deciders:
+                if i == 0:
+                    actions.append(first_action)
+                    first_action = None
+                else:
+                    actions.append(int(policy(game.observation(i), rng)))
+            r, _, k = game.step(actions)
+            reward += r
+            cycles += k
+        return reward, cycles
+
+    def _obs(self) -> np.ndarray:
+        return np.array(self.game.observation(0), dtype=np.float64)
+
+    # -- Gymnasium API -------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        for _ in range(MAX_RESET_ATTEMPTS):
+            self.game.reset(int(self.np_random.integers(_SEED_HIGH)))
+            self._advance(None)
+            if not self.game.done:
+                self._ready = True
+                return self._obs(), {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
+        raise RuntimeError(f"{MAX_RESET_ATTEMPTS} trials in a row ended before attacker 0 could kick")
+
+    def step(self, action):
+        if not self._ready:
+            raise RuntimeError("step() called before reset() or after the episode ended; call reset()")
+        if isinstance(action, np.ndarray) and action.shape == ():
+            action = action.item()
+        if not isinstance(action, (int, np.integer)) or isinstance(action, bool) or not 0 <= action <= 3:
+            raise ValueError(f"action must be a ball action in 0..3 "
+                             f"({', '.join(f'{a.value}={a.name}' for a in list(Action)[:4])}), got {action!r}")
+        reward, cycles = self._advance(int(action))
+        status = self.game.status
+        done = self.game.done
+        self._ready = not done
+        terminated = done and status != Status.OUT_OF_TIME
+        truncated = done and status == Status.OUT_OF_TIME
+        return self._obs(), float(reward), terminated, truncated, {"status": Status(status).name, "cycles": cycles}
+
+    def render(self):
+        return None

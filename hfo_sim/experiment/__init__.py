@@ -1,0 +1,1 @@
+"""The experiment runner: configurations, one run of a protocol, sweeps, result files."""

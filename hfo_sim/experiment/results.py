@@ -1,0 +1,169 @@
+"""Result files of a sweep: one ``.npz`` per finished (configuration, run), a manifest, tidy CSVs.
+
+Layout of a sweep folder::
+
+    manifest.json                       full configuration list, seeds, package versions, command
+    runs/<config_id>/run_<r:04d>.npz    one per finished run, written atomically
+    failed/<config_id>/run_<r:04d>.txt  the error of a failed run (removed when it later succeeds)
+    curves.csv, budget.csv, events.csv  tidy tables rebuilt from the run files (pandas reads them)
+
+A run file (``numpy.savez_compressed``, read with ``allow_pickle=False``) holds:
+
+- ``meta``: a JSON string: ``config`` (RunConfig.to_dict()), ``config_id``, ``run``, ``seed``,
+  ``n_agents``, ``metrics`` (names), ``elapsed_s``, ``format`` (= FORMAT).
+- ``eval_episode`` (P,): training episodes finished at each evaluation point.
+- ``metric_<name>`` (P,): the evaluation curve of each metric (HFO: ``gp`` in % and ``tg`` in cycles,
+  NaN where no goal; Predator-Prey: ``tg`` steps; Spread: ``ars``).
+- ``spent_ask``, ``spent_give`` (P, n_agents): budget spent by each agent at each evaluation point.
+- ``train_cycles`` (E,), ``train_status`` (E,): length and end status of every training episode.
+- ``event_<column>``: the sharing events (see ``advising`` EventLog columns).
+
+Nothing is ever half-written: files go to a temporary name in the same folder and are renamed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+FORMAT = "hfo_sim.run/1"
+
+
+def run_path(root: Path, config_id: str, run: int) -> Path:
+    return Path(root) / "runs" / config_id / f"run_{run:04d}.npz"
+
+
+def failure_path(root: Path, config_id: str, run: int) -> Path:
+    return Path(root) / "failed" / config_id / f"run_{run:04d}.txt"
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename (never half-written)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode())
+
+
+def write_run(path: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
+    """Write one run file atomically. ``arrays`` must not contain object arrays."""
+    import io
+
+    buf = io.BytesIO()
+    payload = {"meta": np.array(json.dumps(dict(meta, format=FORMAT), sort_keys=True))}
+    for name, value in arrays.items():
+        arr = np.asarray(value)
+        if arr.dtype == object:
+            raise TypeError(f"run file array {name!r} has dtype object; only numeric and string arrays are stored")
+        payload[name] = arr
+    np.savez_compressed(buf, **payload)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def read_run(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
+    """Read a run file; raise ValueError naming the file if it is not a complete run file of this format."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except Exception as exc:  # a truncated or foreign file
+        raise ValueError(f"{path}: not a readable run file ({exc})") from None
+    if "meta" not in arrays:
+        raise ValueError(f"{path}: not a run file (no 'meta' entry)")
+    meta = json.loads(str(arrays.pop("meta")))
+    if meta.get("format") != FORMAT:
+        raise ValueError(f"{path}: run file format {meta.get('format')!r}, expected {FORMAT!r}")
+    return meta, arrays
+
+
+def finished_runs(root: Path) -> list[Path]:
+    """All run files of a sweep folder, in a stable order."""
+    return sorted((Path(root) / "runs").glob("*/run_*.npz"))
+
+
+def remove_stale_temporaries(root: Path) -> int:
+    """Delete temporary files an interrupted sweep left behind; return how many."""
+    n = 0
+    for tmp in Path(root).rglob(".*.tmp"):
+        tmp.unlink()
+        n += 1
+    return n
+
+
+def write_manifest(root: Path, manifest: dict) -> None:
+    atomic_write_text(Path(root) / "manifest.json", json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+
+
+def read_manifest(root: Path) -> dict:
+    p = Path(root) / "manifest.json"
+    if not p.is_file():
+        raise ValueError(f"{root}: no manifest.json; not a results folder of hfo_sim.train")
+    return json.loads(p.read_text())
+
+
+def load_all(root: Path) -> list[tuple[dict, dict[str, np.ndarray]]]:
+    """Every finished run of a sweep folder as (meta, arrays)."""
+    return [read_run(p) for p in finished_runs(root)]
+
+
+def write_tidy_csvs(root: Path) -> dict[str, Path]:
+    """Rebuild ``curves.csv``, ``budget.csv`` and ``events.csv`` from the run files (long format).
+
+    curves.csv: config_id, method, budget, run, eval_point, episode, metric, value
+    budget.csv: config_id, method, budget, run, eval_point, episode, agent, spent_ask, spent_give
+    events.csv: config_id, method, budget, run, and the event columns
+    """
+    import csv
+
+    root = Path(root)
+    runs = load_all(root)
+    out = {name: root / f"{name}.csv" for name in ("curves", "budget", "events")}
+    tables: dict[str, list[list]] = {"curves": [], "budget": [], "events": []}
+    event_cols: list[str] = []
+    for meta, a in runs:
+        cfg = meta["config"]
+        head = [meta["config_id"], cfg["method"], cfg["budget"], meta["run"]]
+        episodes = a["eval_episode"]
+        for m in meta["metrics"]:
+            for p, (ep, v) in enumerate(zip(episodes, a[f"metric_{m}"])):
+                tables["curves"].append(head + [p, int(ep), m, float(v)])
+        for p, ep in enumerate(episodes):
+            for i in range(a["spent_ask"].shape[1]):
+                tables["budget"].append(head + [p, int(ep), i, int(a["spent_ask"][p, i]), int(a["spent_give"][p, i])])
+        cols = sorted(k[len("event_"):] for k in a if k.startswith("event_"))
+        if cols and not event_cols:
+            event_cols = cols
+        if cols:
+            n = len(a[f"event_{cols[0]}"])
+            for r in range(n):
+                tables["events"].append(head + [a[f"event_{c}"][r].item() for c in event_cols])
+    headers = {
+        "curves": ["config_id", "method", "budget", "run", "eval_point", "episode", "metric", "value"],
+        "budget": ["config_id", "method", "budget", "run", "eval_point", "episode", "agent", "spent_ask", "spent_give"],
+        "events": ["config_id", "method", "budget", "run"] + event_cols,
+    }
+    for name, path in out.items():
+        tmp = path.with_name(f".{path.name}.tmp")
+        with open(tmp, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(headers[name])
+            w.writerows(tables[name])
+        os.replace(tmp, path)
+    return out

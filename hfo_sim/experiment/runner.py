@@ -1,0 +1,222 @@
+"""One run of the paper's protocol: a team of learners, an advising strategy, a domain.
+
+The loop, per training episode::
+
+    domain.reset()
+    while not done:
+        for each agent i whose decision is due:
+            s = representation.encode(domain.observation(i))
+            a = strategy.decide(i, s, episode, step)        # may ask, share, set_q
+            agent.update(s_prev, a_prev, R, s, a, k)          # SMDP: k cycles since i's last decision
+        reward, done, cycles = domain.step(actions)
+    every agent: agent.update_terminal(s_prev, a_prev, R)
+
+SMDP credit: ``R`` is the reward collected since the agent's last decision,
+each step's reward discounted by ``gamma`` per cycle elapsed before that step
+(so the agent whose decision ended the episode gets the reward undiscounted,
+a teammate that decided 30 cycles earlier gets ``gamma**30`` of it), and the
+bootstrap is discounted by ``gamma**k`` (SPEC section 4: the reference HFO
+implementation discounts per cycle). In the grid domains every step is one
+cycle, so this is ordinary SARSA(λ)/Q(λ).
+
+Evaluation (every ``eval_every`` training episodes, ``eval_episodes`` episodes):
+greedy actions (``agent.act(s, explore=False)``), no learning, no sharing, on a
+fixed list of episode seeds drawn once per run, so every evaluation point of a
+run sees the same starts. ``eval_episodes = 0`` (Predator-Prey) averages the
+metric over the block of training episodes instead.
+
+Metrics: HFO ``gp`` (% of evaluation episodes with a goal) and ``tg`` (mean
+cycles of the scoring episodes, NaN when none scored); Predator-Prey ``tg``
+(steps to capture, the episode limit when not captured); Spread ``ars`` (per
+episode the mean over steps of ``gamma**t * r_t``, averaged over episodes).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Callable
+
+import numpy as np
+
+from .config import PROTOCOLS, RunConfig
+from .. import domains
+
+#: Exploration pick of the reference HFO implementation, in Action order
+#: (SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE): SHOOT 1/3, PASS_NEAR 1/6, PASS_FAR 1/6, DRIBBLE 1/3.
+HFO_REFERENCE_EXPLORE = (1 / 3, 1 / 6, 1 / 6, 1 / 3)
+
+
+def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
+    """The learners of one run (SARSA(λ) or Q(λ)) and their shared representation."""
+    import learners
+
+    rep = learners.make_representation(domains.representation_spec(config.domain))
+    cls = learners.SarsaLambda if config.learner == "sarsa" else learners.QLambda
+    explore = None
+    tie_order = None
+    if config.domain == "hfo":
+        tie_order = domains.HFO_TIE_ORDER
+        if config.explore == "reference":
+            explore = HFO_REFERENCE_EXPLORE
+    agents = [cls(n_actions, rep, alpha=config.alpha, gamma=config.gamma, lam=config.lam,
+                  epsilon=config.epsilon, explore_probs=explore, tie_order=tie_order, rng=rngs[i])
+              for i in range(n_agents)]
+    return rep, agents
+
+
+def make_strategy_for(config: RunConfig, agents, rng):
+    import advising
+
+    options = dict(v_a=config.v_a, v_b=config.v_b,
+                   ask_after_first_episode=config.ask_after_first_episode,
+                   ask_once_per_state=config.ask_once_per_state)
+    if config.method in ("psaf", "adhoctd-q"):
+        options["selection"] = config.selection
+    return advising.make_strategy(config.method, agents, config.budget, config.budget, rng, **options)
+
+
+class Run:
+    """State of one run; :meth:`execute` plays the whole protocol and returns (meta, arrays)."""
+
+    def __init__(self, config: RunConfig, run: int, seed: int, recorder=None):
+        self.config = config
+        self.run = run
+        self.seed = seed
+        self.recorder = recorder
+        ss = np.random.SeedSequence(seed)
+        dom_ss, eval_ss, strat_ss, agents_ss = ss.spawn(4)
+        opts = dict(config.domain_options)
+        self.domain = domains.make_domain(config.domain, seed=int(dom_ss.generate_state(1)[0]), **opts)
+        self.eval_domain = domains.make_domain(config.domain, seed=int(eval_ss.generate_state(1)[0]), **opts)
+        self.eval_seeds = [int(x) for x in eval_ss.spawn(1)[0].generate_state(max(config.eval_episodes, 1))]
+        n = self.domain.n_agents
+        agent_rngs = [np.random.default_rng(s) for s in agents_ss.spawn(n)]
+        self.rep, self.agents = make_team(config, n, self.domain.n_actions, agent_rngs)
+        self.strategy = make_strategy_for(config, self.agents, np.random.default_rng(strat_ss))
+        self.metric_names = PROTOCOLS[config.domain]["metrics"]
+
+    # -- one training episode -------------------------------------------------------------
+    def train_episode(self, episode: int) -> None:
+        dom, rep, agents, decide = self.domain, self.rep, self.agents, self.strategy.decide
+        gamma = self.config.gamma
+        n = len(agents)
+        for ag in agents:
+            ag.begin_episode()
+        if self.recorder is not None:
+            self.recorder.begin_episode(dom, episode=episode, phase="train")
+        dom.reset(None)
+        prev_s = [None] * n
+        prev_a = [0] * n
+        ret = [0.0] * n         # reward since the agent's last decision, discounted per cycle
+        since = [0] * n         # cycles since the agent's last decision
+        step = 0
+        while not dom.done:
+            deciders = dom.deciders()
+            actions = []
+            for i in deciders:
+                s = rep.encode(dom.observation(i))
+                a = decide(i, s, episode, step)
+                if prev_s[i] is not None:
+                    agents[i].update(prev_s[i], prev_a[i], ret[i], s, a, since[i])
+                prev_s[i] = s
+                prev_a[i] = a
+                ret[i] = 0.0
+                since[i] = 0
+                actions.append(a)
+            reward, done, cycles = dom.step(actions)
+            step += 1
+            for i in range(n):
+                if prev_s[i] is not None:
+                    if reward:
+                        ret[i] += reward * gamma ** since[i]
+                    since[i] += cycles
+        for i in range(n):
+            if prev_s[i] is not None:
+                agents[i].update_terminal(prev_s[i], prev_a[i], ret[i], since[i])
+        self.strategy.end_episode(episode)
+        if self.recorder is not None:
+            self.recorder.end_episode(dom, status=_status_name(dom.status))
+
+    # -- one greedy evaluation episode ----------------------------------------------------
+    def eval_episode(self, seed: int, episode: int) -> tuple[str, int, float]:
+        """Play greedily from ``seed``; return (status name, cycles, discounted mean reward)."""
+        dom, rep, agents = self.eval_domain, self.rep, self.agents
+        gamma = self.config.gamma
+        if self.recorder is not None:
+            self.recorder.begin_episode(dom, episode=episode, phase="eval")
+        dom.reset(seed)
+        disc = 0.0
+        steps = 0
+        while not dom.done:
+            actions = [agents[i].act(rep.encode(dom.observation(i)), explore=False) for i in dom.deciders()]
+            reward, done, cycles = dom.step(actions)
+            disc += reward * gamma ** steps
+            steps += 1
+        if self.recorder is not None:
+            self.recorder.end_episode(dom, status=_status_name(dom.status))
+        return _status_name(dom.status), dom.episode_cycles, disc / max(steps, 1)
+
+    def evaluate(self, episode: int) -> dict[str, float]:
+        goals, goal_cycles, ars = 0, 0, 0.0
+        for seed in self.eval_seeds:
+            status, cycles, mean_disc = self.eval_episode(seed, episode)
+            if status == "GOAL":
+                goals += 1
+                goal_cycles += cycles
+            ars += mean_disc
+        n = len(self.eval_seeds)
+        if self.config.domain == "hfo":
+            return {"gp": 100.0 * goals / n, "tg": goal_cycles / goals if goals else math.nan}
+        return {"ars": ars / n}
+
+    # -- the protocol ------------------------------------------------------------------------
+    def execute(self, progress: Callable[[int, dict], None] | None = None) -> tuple[dict, dict]:
+        cfg = self.config
+        t0 = time.perf_counter()
+        n_points = cfg.episodes // cfg.eval_every
+        n = len(self.agents)
+        eval_episode = np.zeros(n_points, dtype=np.int64)
+        metrics = {m: np.full(n_points, np.nan) for m in self.metric_names}
+        spent_ask = np.zeros((n_points, n), dtype=np.int64)
+        spent_give = np.zeros((n_points, n), dtype=np.int64)
+        train_cycles = np.zeros(cfg.episodes, dtype=np.int32)
+        train_status = np.zeros(cfg.episodes, dtype="<U20")
+        point = 0
+        for ep in range(cfg.episodes):
+            self.train_episode(ep)
+            train_cycles[ep] = self.domain.episode_cycles
+            train_status[ep] = _status_name(self.domain.status)
+            if (ep + 1) % cfg.eval_every == 0:
+                if cfg.eval_episodes > 0:
+                    values = self.evaluate(ep + 1)
+                else:   # Predator-Prey: the block of training episodes is the evaluation
+                    values = {"tg": float(train_cycles[ep + 1 - cfg.eval_every: ep + 1].mean())}
+                eval_episode[point] = ep + 1
+                for m, v in values.items():
+                    metrics[m][point] = v
+                spent_ask[point] = self.strategy.spent_ask
+                spent_give[point] = self.strategy.spent_give
+                point += 1
+                if progress is not None:
+                    progress(ep + 1, values)
+        arrays = {"eval_episode": eval_episode, "spent_ask": spent_ask, "spent_give": spent_give,
+                  "train_cycles": train_cycles, "train_status": train_status}
+        for m, v in metrics.items():
+            arrays[f"metric_{m}"] = v
+        for col, values in self.strategy.events.to_columns().items():
+            arrays[f"event_{col}"] = np.asarray(values)
+        meta = {"config": cfg.to_dict(), "config_id": cfg.config_id, "run": self.run, "seed": self.seed,
+                "n_agents": n, "metrics": list(self.metric_names),
+                "elapsed_s": round(time.perf_counter() - t0, 3)}
+        return meta, arrays
+
+
+def _status_name(status) -> str:
+    return status.name if hasattr(status, "name") else str(status)
+
+
+def run_seed(root_seed: int, config: RunConfig, run: int) -> int:
+    """The seed of (configuration, run): a function of the root seed, the configuration and the run only."""
+    ss = np.random.SeedSequence([root_seed, config.stable_hash(), run])
+    return int(ss.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))

@@ -1,0 +1,313 @@
+"""Predator-Prey pursuit on an N x N grid (SPEC section 6; the PSAF paper, section 5.1).
+
+Four predators (the learning agents, indices 0-3) chase one prey.  Cells are
+``(x, y)`` with ``x, y`` in ``[0, N)``; actions ``Stay=0, Up=1 (y+1), Down=2
+(y-1), Left=3 (x-1), Right=4 (x+1)``.  One step = every agent acts once.
+
+Rules (the choices SPEC leaves open are marked *choice*):
+
+* **Topology.** ``wrap=True`` (default) makes the grid a torus, the classic
+  pursuit setting: on a bounded grid a prey in a corner (or on an edge) lacks
+  four neighbouring cells and can never be surrounded by four predators, so the
+  capture rule of the paper would be unreachable there.  ``wrap=False`` gives a
+  bounded grid where a move into a wall leaves the agent where it is.
+* **One agent per cell; conflicts** (*choice*): every step the five movers
+  (the four predators and the prey) are resolved one after another in a
+  uniformly random order drawn from the core's generator; a mover whose target
+  cell is occupied at its turn (by an agent that has not moved away yet, or
+  that moved in earlier) stays put.  So of two predators heading for the same
+  free cell the earlier one gets it, and following an agent that moves away
+  succeeds only if the leader is resolved first.
+* **Prey** (*choice* of distance and timing): it decides from the positions at
+  the start of the step, like the predators.  With probability
+  ``prey_random`` (0.2) it takes a uniformly random action among the five;
+  otherwise it takes the action (Stay included; moves into walls or
+  predator-occupied cells excluded) whose target cell maximises the **sum** of
+  Manhattan distances to the four predators (toroidal when wrapping:
+  per axis ``min(|d|, N - |d|)``); ties are broken uniformly at random.
+* **Capture**: after all moves, when the four cardinal neighbours of the prey
+  (wrapped on the torus) are all predators.  Every predator then receives 1
+  and the episode ends with status ``"CAPTURED"``; otherwise the reward is 0.
+  After ``max_steps`` (2,500) steps without capture the status is
+  ``"OUT_OF_TIME"``.  A capture on the last step counts as a capture.
+* **Starts**: the five agents occupy distinct uniformly random cells; a start
+  that is already a capture is redrawn (*choice*).
+
+Observation of predator ``i`` (8 values, float64): the relative ``(x, y)`` of
+the other three predators in index order, then of the prey, each divided by
+``N``.  On the torus the offset per axis is wrapped to ``[-N/2, N/2)``
+(``[-(N//2), N - 1 - N//2]`` for odd N), so the values lie in ``[-0.5, 0.5)``;
+on the bounded grid they lie in ``[-(N-1)/N, (N-1)/N]``.  Both are in [-1, 1].
+
+Randomness: one ``numpy.random.Generator`` (``rng`` argument, or
+``default_rng(seed)`` at ``reset(seed)``); uniforms are drawn in blocks and
+consumed in a fixed order, so a seed fixes every episode bit for bit.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv
+
+#: State representation of the paper for this domain (tile coding, 8 tilings of
+#: width 0.5 over the normalised relative coordinates; SPEC section 4).
+REPRESENTATION = {"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5, "low": -1.0, "high": 1.0}
+
+N_PREDATORS = 4
+_PREY = N_PREDATORS            # mover index of the prey in the resolution order
+_N_MOVERS = N_PREDATORS + 1
+_PERMUTATIONS = tuple(itertools.permutations(range(_N_MOVERS)))   # 120 orders
+_N_PERMS = len(_PERMUTATIONS)
+#: Mover indices seen by predator i, in observation order (other predators, then the prey).
+_OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PREDATORS))
+_BLOCK = 4096                  # uniforms drawn from the generator at a time
+
+
+class PredatorPreyCore:
+    """Lean Predator-Prey core (domain contract of ``docs/architecture.md``).
+
+    Parameters: ``size`` N >= 3 (cells per side, default 10), ``wrap`` (torus,
+    default True), ``max_steps`` >= 1 (default 2,500), ``prey_random`` in
+    [0, 1] (probability of a random prey action, default 0.2), ``rng`` (a
+    ``numpy.random.Generator``) or ``seed`` (an int: ``default_rng(seed)``);
+    with neither, ``default_rng()``.  ``reset(seed)`` reseeds.
+    """
+
+    n_agents = N_PREDATORS
+    n_actions = N_ACTIONS
+    obs_dim = 2 * N_PREDATORS
+
+    def __init__(self, size: int = 10, wrap: bool = True, max_steps: int = 2500,
+                 prey_random: float = 0.2, rng: np.random.Generator | None = None,
+                 seed: int | None = None):
+        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 3:
+            raise ValueError(f"size must be an int >= 3 (cells per side), got {size!r}")
+        if not isinstance(wrap, (bool, np.bool_)):
+            raise TypeError(f"wrap must be a bool, got {type(wrap).__name__}")
+        if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+            raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+        if not isinstance(prey_random, (int, float, np.floating, np.integer)) or not 0.0 <= prey_random <= 1.0:
+            raise ValueError(f"prey_random must be a probability in [0, 1], got {prey_random!r}")
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+        if rng is not None and seed is not None:
+            raise ValueError("give either rng or seed, not both")
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
+            raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+        n = int(size)
+        self.size = n
+        self.wrap = bool(wrap)
+        self.max_steps = int(max_steps)
+        self.prey_random = float(prey_random)
+        self._rng = rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
+        self._u: list[float] = []
+        self._ui = 0
+        n_cells = n * n
+        self._n_cells = n_cells
+        # Precomputed tables (plain Python lists: fastest for scalar lookups).
+        xs = [c % n for c in range(n_cells)]
+        ys = [c // n for c in range(n_cells)]
+        self._xs, self._ys = xs, ys
+        move = []
+        for c in range(n_cells):
+            for dx, dy in ACTION_DELTAS:
+                x, y = xs[c] + dx, ys[c] + dy
+                if self.wrap:
+                    x, y = x % n, y % n
+                elif not (0 <= x < n and 0 <= y < n):
+                    x, y = xs[c], ys[c]          # a wall: stay
+                move.append(x + n * y)
+        self._move = move                         # move[c * 5 + a] -> cell
+        # Offsets d = b - a in [-(n-1), n-1], indexed by d + n.
+        half = n // 2
+        if self.wrap:
+            wrapped = [((d + half) % n) - half for d in range(-n, n)]
+            self._absd = [min(abs(d) % n, n - abs(d) % n) for d in range(-n, n)]
+        else:
+            wrapped = list(range(-n, n))
+            self._absd = [abs(d) for d in range(-n, n)]
+        self._rel = [w / n for w in wrapped]      # normalised observation offset
+        self._pos = [0] * _N_MOVERS               # cells of predators 0-3, prey at 4
+        self._occ = bytearray(n_cells)            # 1 where an agent stands
+        self.done = True
+        self.status = "IN_GAME"
+        self.episode_cycles = 0
+
+    # --- randomness -------------------------------------------------------
+    def _uniform(self) -> float:
+        i = self._ui
+        if i >= len(self._u):
+            self._u = self._rng.random(_BLOCK).tolist()
+            i = 0
+        self._ui = i + 1
+        return self._u[i]
+
+    # --- episode ----------------------------------------------------------
+    def reset(self, seed: int | None = None) -> None:
+        """Start an episode at distinct random cells (``seed`` reseeds the generator)."""
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+                raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+            self._rng = np.random.default_rng(int(seed))
+            self._u = []
+            self._ui = 0
+        n_cells = self._n_cells
+        while True:
+            cells: list[int] = []
+            while len(cells) < _N_MOVERS:
+                c = int(self._uniform() * n_cells)
+                if c not in cells:
+                    cells.append(c)
+            self._place(cells)
+            if not self._captured():
+                return
+
+    def set_positions(self, predators: Sequence[tuple[int, int]], prey: tuple[int, int]) -> None:
+        """Start an episode from given cells (for tests and demonstrations).
+
+        ``predators``: four ``(x, y)``; ``prey``: one ``(x, y)``; all distinct, in the grid.
+        """
+        if len(predators) != N_PREDATORS:
+            raise ValueError(f"predators must hold {N_PREDATORS} (x, y) cells, got {len(predators)}")
+        cells = [self._cell(p, f"predator {i}") for i, p in enumerate(predators)]
+        cells.append(self._cell(prey, "prey"))
+        if len(set(cells)) != _N_MOVERS:
+            raise ValueError(f"agents must stand in distinct cells, got predators={list(predators)}, prey={prey}")
+        self._place(cells)
+
+    def _cell(self, xy, what: str) -> int:
+        n = self.size
+        try:
+            x, y = (int(v) for v in xy)
+        except (TypeError, ValueError):
+            raise TypeError(f"{what} position must be an (x, y) pair of ints, got {xy!r}") from None
+        if not (0 <= x < n and 0 <= y < n):
+            raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
+        return x + n * y
+
+    def _place(self, cells: list[int]) -> None:
+        occ = self._occ
+        for c in self._pos:
+            occ[c] = 0
+        self._pos[:] = cells
+        for c in cells:
+            occ[c] = 1
+        self.done = False
+        self.status = "IN_GAME"
+        self.episode_cycles = 0
+
+    def positions(self) -> tuple[list[tuple[int, int]], tuple[int, int]]:
+        """Current ``(predator cells, prey cell)`` as ``(x, y)`` pairs."""
+        xs, ys = self._xs, self._ys
+        cells = [(xs[c], ys[c]) for c in self._pos]
+        return cells[:N_PREDATORS], cells[_PREY]
+
+    def deciders(self) -> list[int]:
+        """All four predators while the episode runs, else empty."""
+        return [] if self.done else [0, 1, 2, 3]
+
+    def observation(self, i: int) -> np.ndarray:
+        """Predator ``i``'s 8 normalised relative coordinates (fresh float64 array)."""
+        pos = self._pos
+        try:
+            if not 0 <= i < N_PREDATORS:
+                raise IndexError
+            me = pos[i]
+        except (IndexError, TypeError):
+            raise ValueError(f"agent index must be an int in [0, {N_PREDATORS}), got {i!r}") from None
+        xs, ys, rel, n = self._xs, self._ys, self._rel, self.size
+        mx, my = xs[me] - n, ys[me] - n
+        a, b, c, d = _OTHERS[i]
+        a, b, c, d = pos[a], pos[b], pos[c], pos[d]
+        return np.array((rel[xs[a] - mx], rel[ys[a] - my], rel[xs[b] - mx], rel[ys[b] - my],
+                         rel[xs[c] - mx], rel[ys[c] - my], rel[xs[d] - mx], rel[ys[d] - my]))
+
+    def _captured(self) -> bool:
+        p = self._pos[_PREY]
+        move, occ = self._move, self._occ
+        b = p * 5
+        for a in (1, 2, 3, 4):
+            c = move[b + a]
+            if c == p or not occ[c]:     # a wall (bounded) or an empty cell
+                return False
+        return True
+
+    def _prey_action(self) -> int:
+        """The prey's intended action from the start-of-step positions."""
+        u = self._uniform
+        if self.prey_random > 0.0 and u() < self.prey_random:
+            return int(u() * N_ACTIONS)
+        pos, move, occ = self._pos, self._move, self._occ
+        xs, ys, absd, n = self._xs, self._ys, self._absd, self.size
+        p = pos[_PREY]
+        px0, py0, px1, py1, px2, py2, px3, py3 = (
+            xs[pos[0]] + n, ys[pos[0]] + n, xs[pos[1]] + n, ys[pos[1]] + n,
+            xs[pos[2]] + n, ys[pos[2]] + n, xs[pos[3]] + n, ys[pos[3]] + n)
+        best = -1
+        ties = 0
+        choice = 0
+        b = p * 5
+        for a in range(N_ACTIONS):
+            c = move[b + a]
+            if a and (c == p or occ[c]):
+                continue                 # a wall or a predator: not a candidate
+            x, y = xs[c], ys[c]
+            d = (absd[px0 - x] + absd[py0 - y] + absd[px1 - x] + absd[py1 - y]
+                 + absd[px2 - x] + absd[py2 - y] + absd[px3 - x] + absd[py3 - y])
+            if d > best:
+                best, ties, choice = d, 1, a
+            elif d == best:
+                ties += 1
+                # reservoir choice: each tied action ends up chosen with prob 1/ties
+                if u() * ties < 1.0:
+                    choice = a
+        return choice
+
+    def step(self, actions: Sequence[int]) -> tuple[float, bool, int]:
+        """Move everyone (random resolution order), check capture; ``(reward, done, 1)``."""
+        if self.done:
+            raise RuntimeError("step() called on a finished episode; call reset() first")
+        if len(actions) != N_PREDATORS:
+            raise ValueError(f"actions must hold one action per predator ({N_PREDATORS}), got {len(actions)}")
+        a0, a1, a2, a3 = actions
+        if not (0 <= a0 < 5 and 0 <= a1 < 5 and 0 <= a2 < 5 and 0 <= a3 < 5):
+            raise ValueError(f"actions must be ints in [0, 5) (Stay, Up, Down, Left, Right), got {list(actions)}")
+        intent = (a0, a1, a2, a3, self._prey_action())
+        order = _PERMUTATIONS[int(self._uniform() * _N_PERMS)]
+        pos, move, occ = self._pos, self._move, self._occ
+        try:
+            for j in order:
+                c = pos[j]
+                t = move[c * 5 + intent[j]]
+                if not occ[t]:
+                    occ[c] = 0
+                    occ[t] = 1
+                    pos[j] = t
+        except TypeError:
+            raise TypeError(f"actions must be ints in [0, 5), got {list(actions)}") from None
+        self.episode_cycles += 1
+        if self._captured():
+            self.done = True
+            self.status = "CAPTURED"
+            return 1.0, True, 1
+        if self.episode_cycles >= self.max_steps:
+            self.done = True
+            self.status = "OUT_OF_TIME"
+        return 0.0, self.done, 1
+
+
+class PredatorPreyParallelEnv(GridParallelEnv):
+    """PettingZoo parallel Predator-Prey; agents ``predator_0`` .. ``predator_3``."""
+
+    metadata = {"name": "predator_prey_v0", "render_modes": [], "is_parallelizable": True}
+    agent_prefix = "predator"
+
+
+def parallel_env(size: int = 10, wrap: bool = True, max_steps: int = 2500,
+                 prey_random: float = 0.2) -> PredatorPreyParallelEnv:
+    """PettingZoo parallel Predator-Prey environment (see the module docstring)."""
+    return PredatorPreyParallelEnv(PredatorPreyCore(size, wrap, max_steps, prey_random))

@@ -1,0 +1,231 @@
+"""Spread on a 6 x 6 grid (SPEC section 6; the PSAF paper, section 5.3, after Ilhan et al. 2019).
+
+Two agents must cover two landmarks at fixed cells.  Cells are ``(x, y)`` with
+``x, y`` in ``[0, size)``; actions ``Stay=0, Up=1 (y+1), Down=2 (y-1),
+Left=3 (x-1), Right=4 (x+1)``.  The grid is bounded: a move into a wall leaves
+the agent where it is.  Agents may share a cell and ignore each other.
+
+* **Landmarks** (*choice*, configurable): ``(1, 1)`` and ``(4, 4)`` by default,
+  two distinct cells on the main diagonal, each one cell in from a corner, so
+  neither agent nor landmark placement favours an axis.
+* **Starts**: each agent at a uniformly random cell (overlap allowed); a start
+  where both landmarks are already covered is redrawn (*choice*: such an
+  episode would have no decision to learn from).
+* **Reward per step**, shared by both agents, after both have moved:
+  both landmarks covered -> +1 and the episode ends (status ``"COVERED"``);
+  exactly one covered -> 0; none -> -1.  After ``max_steps`` (20) steps the
+  episode ends with status ``"OUT_OF_TIME"`` (a cover on the last step counts
+  as ``"COVERED"``).  In code: ``reward = covered - 1``.
+
+Observation of agent ``i`` (6 values, float64): the relative ``(x, y)`` of the
+other agent, of landmark 1 and of landmark 2, each divided by ``size``; offsets
+lie in ``[-(size-1), size-1]`` so values lie in ``[-5/6, 5/6]`` for the default.
+The rows come from a precomputed read-only table (safe to keep; no per-step
+arithmetic).  ``REPRESENTATION`` turns an observation into a tabular key by
+``round(obs * 6)``, i.e. the integer offsets.
+
+State count: with the landmarks fixed, agent ``i``'s observation is a
+one-to-one function of (own cell, other's cell), so there are at most
+36 * 36 = 1,296 distinct observations; the two configurations where the agents
+sit on the two landmarks end the episode and are never a decision state, which
+leaves **1,294** decision states per agent (every one is reachable by a random
+walk; ``tests/test_spread.py`` measures it).  The paper quotes "roughly 1,230";
+the gap (about 5%) is most likely the paper counting the states its runs
+actually visited rather than the reachable set.
+
+Randomness: one ``numpy.random.Generator`` (``rng`` argument, or
+``default_rng(seed)`` at ``reset(seed)``), used only for the starts; uniforms
+are drawn in blocks and consumed in a fixed order (same seed, same episodes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv
+
+#: State representation of the paper for this domain: tabular, key = round(obs * 6).
+REPRESENTATION = {"kind": "tabular", "scale": 6}
+
+N_AGENTS = 2
+DEFAULT_LANDMARKS = ((1, 1), (4, 4))
+MAX_SIZE = 24                  # the observation table has size**4 rows (24: 2.7 M floats)
+_BLOCK = 4096                  # uniforms drawn from the generator at a time
+
+
+class SpreadCore:
+    """Lean Spread core (domain contract of ``docs/architecture.md``).
+
+    Parameters: ``size`` in [2, 24] (cells per side, default 6; the observation
+    table holds size**4 rows), ``landmarks`` (two
+    distinct ``(x, y)`` cells, default ``((1, 1), (4, 4))``), ``max_steps`` >= 1
+    (default 20), ``rng`` (a ``numpy.random.Generator``) or ``seed`` (an int:
+    ``default_rng(seed)``); with neither, ``default_rng()``.  ``reset(seed)`` reseeds.
+    """
+
+    n_agents = N_AGENTS
+    n_actions = N_ACTIONS
+    obs_dim = 6
+
+    def __init__(self, size: int = 6, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
+                 max_steps: int = 20, rng: np.random.Generator | None = None,
+                 seed: int | None = None):
+        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 2 <= size <= MAX_SIZE:
+            raise ValueError(f"size must be an int in [2, {MAX_SIZE}] (cells per side), got {size!r}")
+        if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+            raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+        if rng is not None and seed is not None:
+            raise ValueError("give either rng or seed, not both")
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
+            raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+        n = int(size)
+        self.size = n
+        self.max_steps = int(max_steps)
+        try:
+            n_landmarks = len(landmarks)
+        except TypeError:
+            raise TypeError(f"landmarks must be two (x, y) cells, got {landmarks!r}") from None
+        if n_landmarks != 2:
+            raise ValueError(f"landmarks must be exactly two (x, y) cells, got {n_landmarks}")
+        l1 = self._cell(landmarks[0], "landmark 1")
+        l2 = self._cell(landmarks[1], "landmark 2")
+        if l1 == l2:
+            raise ValueError(f"the two landmarks must be distinct cells, got {list(landmarks)}")
+        self.landmarks = ((l1 % n, l1 // n), (l2 % n, l2 // n))
+        self._l1, self._l2 = l1, l2
+        self._rng = rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
+        self._u: list[float] = []
+        self._ui = 0
+        n_cells = n * n
+        self._n_cells = n_cells
+        move = []
+        for c in range(n_cells):
+            x0, y0 = c % n, c // n
+            for dx, dy in ACTION_DELTAS:
+                x, y = x0 + dx, y0 + dy
+                if not (0 <= x < n and 0 <= y < n):
+                    x, y = x0, y0                 # a wall: stay
+                move.append(x + n * y)
+        self._move = move                          # move[c * 5 + a] -> cell
+        me, other = np.divmod(np.arange(n_cells * n_cells), n_cells)
+        x, y = me % n, me // n
+        table = np.stack([other % n - x, other // n - y,
+                          (l1 % n) - x, (l1 // n) - y, (l2 % n) - x, (l2 // n) - y], axis=1) / n
+        table.flags.writeable = False
+        self._table = table                        # row me * n_cells + other
+        self._p0 = self._p1 = 0
+        self.done = True
+        self.status = "IN_GAME"
+        self.episode_cycles = 0
+
+    def _cell(self, xy, what: str) -> int:
+        n = self.size
+        try:
+            x, y = (int(v) for v in xy)
+        except (TypeError, ValueError):
+            raise TypeError(f"{what} position must be an (x, y) pair of ints, got {xy!r}") from None
+        if not (0 <= x < n and 0 <= y < n):
+            raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
+        return x + n * y
+
+    def _uniform(self) -> float:
+        i = self._ui
+        if i >= len(self._u):
+            self._u = self._rng.random(_BLOCK).tolist()
+            i = 0
+        self._ui = i + 1
+        return self._u[i]
+
+    def _both_covered(self, p0: int, p1: int) -> bool:
+        l1, l2 = self._l1, self._l2
+        return (p0 == l1 and p1 == l2) or (p0 == l2 and p1 == l1)
+
+    def reset(self, seed: int | None = None) -> None:
+        """Start an episode at random cells (``seed`` reseeds the generator)."""
+        if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+                raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+            self._rng = np.random.default_rng(int(seed))
+            self._u = []
+            self._ui = 0
+        n_cells = self._n_cells
+        while True:
+            p0 = int(self._uniform() * n_cells)
+            p1 = int(self._uniform() * n_cells)
+            if not self._both_covered(p0, p1):
+                break
+        self._start(p0, p1)
+
+    def set_positions(self, agents: Sequence[tuple[int, int]]) -> None:
+        """Start an episode from two given ``(x, y)`` cells (for tests; overlap allowed)."""
+        if len(agents) != N_AGENTS:
+            raise ValueError(f"agents must hold {N_AGENTS} (x, y) cells, got {len(agents)}")
+        self._start(self._cell(agents[0], "agent 0"), self._cell(agents[1], "agent 1"))
+
+    def _start(self, p0: int, p1: int) -> None:
+        self._p0, self._p1 = p0, p1
+        self.done = False
+        self.status = "IN_GAME"
+        self.episode_cycles = 0
+
+    def positions(self) -> list[tuple[int, int]]:
+        """The two agents' current cells as ``(x, y)``."""
+        n = self.size
+        return [(self._p0 % n, self._p0 // n), (self._p1 % n, self._p1 // n)]
+
+    def deciders(self) -> list[int]:
+        """Both agents while the episode runs, else empty."""
+        return [] if self.done else [0, 1]
+
+    def observation(self, i: int) -> np.ndarray:
+        """Agent ``i``'s 6 normalised relative coordinates (a read-only table row)."""
+        if i == 0:
+            return self._table[self._p0 * self._n_cells + self._p1]
+        if i == 1:
+            return self._table[self._p1 * self._n_cells + self._p0]
+        raise ValueError(f"agent index must be 0 or 1, got {i!r}")
+
+    def step(self, actions: Sequence[int]) -> tuple[float, bool, int]:
+        """Move both agents; ``(reward, done, 1)`` with reward in {-1, 0, +1}."""
+        if self.done:
+            raise RuntimeError("step() called on a finished episode; call reset() first")
+        if len(actions) != N_AGENTS:
+            raise ValueError(f"actions must hold one action per agent ({N_AGENTS}), got {len(actions)}")
+        a0, a1 = actions
+        if not (0 <= a0 < 5 and 0 <= a1 < 5):
+            raise ValueError(f"actions must be ints in [0, 5) (Stay, Up, Down, Left, Right), got {list(actions)}")
+        move = self._move
+        try:
+            p0 = move[self._p0 * 5 + a0]
+            p1 = move[self._p1 * 5 + a1]
+        except TypeError:
+            raise TypeError(f"actions must be ints in [0, 5), got {list(actions)}") from None
+        self._p0, self._p1 = p0, p1
+        l1, l2 = self._l1, self._l2
+        covered = (p0 == l1 or p1 == l1) + (p0 == l2 or p1 == l2)
+        self.episode_cycles += 1
+        if covered == 2:
+            self.done = True
+            self.status = "COVERED"
+            return 1.0, True, 1
+        if self.episode_cycles >= self.max_steps:
+            self.done = True
+            self.status = "OUT_OF_TIME"
+        return float(covered - 1), self.done, 1
+
+
+class SpreadParallelEnv(GridParallelEnv):
+    """PettingZoo parallel Spread; agents ``agent_0`` and ``agent_1``."""
+
+    metadata = {"name": "spread_v0", "render_modes": [], "is_parallelizable": True}
+    agent_prefix = "agent"
+
+
+def parallel_env(size: int = 6, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
+                 max_steps: int = 20) -> SpreadParallelEnv:
+    """PettingZoo parallel Spread environment (see the module docstring)."""
+    return SpreadParallelEnv(SpreadCore(size, landmarks, max_steps))

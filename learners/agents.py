@@ -1,0 +1,368 @@
+"""SARSA(lambda) and Watkins Q(lambda) with accumulating, sparse eligibility traces.
+
+Both follow Sutton & Barto (1998, section 7.5 / 7.6; 2018, section 12.7), as SPEC section 4
+and the PSAF paper use them (alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0.1):
+
+    delta = r + gamma**k * target - Q(s, a)     (terminal: delta = r - Q(s, a))
+    e(s, a) += 1 ;  Q += alpha' * delta * e  for every traced pair ;  e *= gamma**k * lambda
+
+* ``target``: SARSA(lambda) ``Q(s', a')``; Q(lambda) ``max_b Q(s', b)``, and Watkins' cut:
+  when ``a'`` is not greedy in ``s'`` (``Q(s', a') < max_b Q(s', b)``, values before the
+  update) all traces are cleared instead of decayed.
+* SMDP (HFO): ``k`` >= 1 is the number of cycles since the previous decision; the caller
+  passes ``r`` already discounted within the interval.  ``k`` of ``update_terminal`` is
+  accepted for symmetry but does not enter ``delta``.  Traces decay by ``gamma**k * lambda``.
+* Step size: tabular representations use ``alpha``; linear tile coding uses
+  ``alpha / n_tilings`` per active tile (Sutton & Barto 2018, section 9.5.4), so one update
+  moves ``Q(s, a)`` by ``alpha * delta`` when the tiles do not collide.
+* Traces are sparse and an update costs O(number of traced entries).  Tabular: a dict
+  ``(key, a) -> e``; a trace that decays below ``trace_threshold`` (default 1e-4; 0 keeps
+  every trace until the episode ends) is dropped.  Linear: a buffer with one entry
+  ``(tile * n_actions + a, coefficient)`` per visit and active tile (accumulating traces are
+  the sum of these); an entry is dropped once its coefficient is below the threshold.
+* epsilon-greedy: with probability epsilon a random action drawn from ``explore_probs``
+  (default uniform over **all** actions, the greedy one included -- the textbook rule);
+  otherwise greedy.  Greedy ties: uniformly random in training; in evaluation
+  (``act(state, explore=False)`` / ``greedy_action(state, training=False)``) the first
+  maximal action in ``tie_order`` (default 0, 1, 2, ...).
+* Every random draw is ``rng.random()`` on the Generator given at construction.
+* Counters: ``update`` / ``update_terminal`` increment ``m_visit(s, a)`` and ``n_visit(s)``
+  for the taken pair, keyed by ``State.key``; ``n_visit(s) == sum_a m_visit(s, a)``.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+
+import numpy as np
+
+__all__ = ["SarsaLambda", "QLambda", "HFO_REFERENCE_EXPLORE", "HFO_REFERENCE_TIE_ORDER", "DEFAULT_TRACE_THRESHOLD"]
+
+HFO_REFERENCE_EXPLORE = (1 / 3, 1 / 6, 1 / 6, 1 / 3)
+"""Random-pick probabilities of the reference HFO agent in action order
+SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE (SPEC section 4: SHOOT 1/3, DRIBBLE 1/3, PASS_FAR 1/6, PASS_NEAR 1/6)."""
+
+HFO_REFERENCE_TIE_ORDER = (0, 3, 2, 1)
+"""Evaluation tie order of the reference HFO agent: SHOOT, DRIBBLE, PASS_FAR, PASS_NEAR."""
+
+DEFAULT_TRACE_THRESHOLD = 1e-4
+
+
+def _check_unit(name: str, value, low_open: bool) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
+    v = float(value)
+    ok = (0.0 < v <= 1.0) if low_open else (0.0 <= v <= 1.0)
+    if not ok:
+        raise ValueError(f"{name} must be in {'(0, 1]' if low_open else '[0, 1]'}, got {value}")
+    return v
+
+
+class _TDLambda:
+    """Shared machinery of :class:`SarsaLambda` and :class:`QLambda` (see the module docstring)."""
+
+    algorithm = ""
+    _watkins = False
+
+    def __init__(self, n_actions: int, rep, alpha: float = 0.1, gamma: float = 0.9, lam: float = 0.9,
+                 epsilon: float = 0.1, explore_probs=None, tie_order=None, rng: np.random.Generator | None = None,
+                 trace_threshold: float = DEFAULT_TRACE_THRESHOLD):
+        if isinstance(n_actions, bool) or not isinstance(n_actions, (int, np.integer)):
+            raise TypeError(f"n_actions must be an int >= 1, got {type(n_actions).__name__}")
+        if n_actions < 1:
+            raise ValueError(f"n_actions must be an int >= 1, got {n_actions}")
+        n = int(n_actions)
+        if not (hasattr(rep, "encode") and hasattr(rep, "n_features") and hasattr(rep, "spec")):
+            raise TypeError(f"rep must be a learners representation (Tabular, OneDTiles, TileCoding), got {type(rep).__name__}")
+        if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+            rng = np.random.default_rng(int(rng))
+        if not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator (or an int seed), got {type(rng).__name__}")
+        self.n_actions = n
+        self.rep = rep
+        self.alpha = _check_unit("alpha", alpha, low_open=True)
+        self.gamma = _check_unit("gamma", gamma, low_open=False)
+        self.lam = _check_unit("lam", lam, low_open=False)
+        self.epsilon = _check_unit("epsilon", epsilon, low_open=False)
+        thr = float(trace_threshold)
+        if not (0.0 <= thr < 1.0):
+            raise ValueError(f"trace_threshold must be in [0, 1), got {trace_threshold}")
+        self.trace_threshold = thr
+        self.rng = rng
+        self._random = rng.random
+
+        if explore_probs is None:
+            self.explore_probs = None
+            self._cum = None
+        else:
+            p = np.asarray(explore_probs, dtype=np.float64)
+            if p.shape != (n,) or not np.all(np.isfinite(p)) or np.any(p < 0) or abs(p.sum() - 1.0) > 1e-9:
+                raise ValueError(f"explore_probs must be {n} non-negative probabilities summing to 1, got {explore_probs}")
+            self.explore_probs = tuple(float(v) for v in p)
+            cum = np.cumsum(p).tolist()
+            cum[-1] = 1.0
+            self._cum = cum
+        if tie_order is None:
+            self.tie_order = tuple(range(n))
+        else:
+            order = tuple(int(a) for a in tie_order)
+            if sorted(order) != list(range(n)):
+                raise ValueError(f"tie_order must be a permutation of 0..{n - 1}, got {tuple(tie_order)}")
+            self.tie_order = order
+
+        self.linear = rep.n_features is not None
+        self._zero = [0.0] * n
+        if self.linear:
+            n_active = getattr(rep, "n_active", None)
+            if not n_active:
+                raise ValueError("a linear representation must state n_active (tiles per state)")
+            self.weights = np.zeros((int(rep.n_features), n), dtype=np.float64)
+            self._wflat = self.weights.reshape(-1)
+            self._step = self.alpha / n_active
+        else:
+            self.table: dict = {}
+            self._step = self.alpha
+        self._traces: dict = {}
+        self._tidx = np.empty(512, dtype=np.intp)
+        self._tcoef = np.empty(512, dtype=np.float64)
+        self._t0 = self._t1 = 0
+        self._m: dict = {}
+        self._n: dict = {}
+
+    # ---------------------------------------------------------------- Q access
+    def _qlist(self, state) -> list:
+        """Q(state, .) as a list; for the tabular dict it is the stored row itself (do not mutate)."""
+        if self.linear:
+            return self.weights.take(state.tiles, axis=0).sum(axis=0).tolist()
+        return self.table.get(state.key, self._zero)
+
+    def q_values(self, state) -> np.ndarray:
+        """Q(state, a) for every action, a fresh float64 array."""
+        return np.array(self._qlist(state), dtype=np.float64)
+
+    def set_q(self, state, a: int, value: float) -> None:
+        """Make ``q_values(state)[a] == value``: tabular stores it; linear spreads the
+        difference over the active tiles (a tile present c_j times gets ``d * c_j / sum c^2``)."""
+        a = self._check_action(a, "a")
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"value must be finite, got {value}")
+        if self.linear:
+            tiles, counts = np.unique(np.asarray(state.tiles, dtype=np.intp), return_counts=True)
+            d = v - float(self.weights[list(state.tiles), a].sum())
+            self.weights[tiles, a] += d * counts / float((counts * counts).sum())
+        else:
+            row = self.table.get(state.key)
+            if row is None:
+                row = self.table[state.key] = list(self._zero)
+            row[a] = v
+
+    # ---------------------------------------------------------------- acting
+    def _greedy(self, q: list, training: bool) -> int:
+        m = max(q)
+        if q.count(m) == 1:
+            return q.index(m)
+        if training:
+            best = [a for a, v in enumerate(q) if v == m]
+            return best[int(self._random() * len(best))]
+        for a in self.tie_order:
+            if q[a] == m:
+                return a
+        raise ValueError("Q-values contain NaN")
+
+    def greedy_action(self, state, training: bool = True) -> int:
+        """argmax_a Q(state, a); ties random in training, by ``tie_order`` otherwise."""
+        return self._greedy(self._qlist(state), training)
+
+    def _random_action(self) -> int:
+        u = self._random()
+        if self._cum is None:
+            return int(u * self.n_actions)
+        return min(bisect_right(self._cum, u), self.n_actions - 1)
+
+    def act(self, state, explore: bool = True) -> int:
+        """epsilon-greedy action (training) or the greedy one with ``tie_order`` (``explore=False``)."""
+        if explore:
+            if self._random() < self.epsilon:
+                return self._random_action()
+            return self._greedy(self._qlist(state), True)
+        return self._greedy(self._qlist(state), False)
+
+    # ---------------------------------------------------------------- counters
+    def n_visit(self, state) -> int:
+        """Training updates of any pair taken in ``state``."""
+        return self._n.get(state.key, 0)
+
+    def m_visit(self, state, a: int) -> int:
+        """Training updates of ``(state, a)`` as the pair taken."""
+        row = self._m.get(state.key)
+        return 0 if row is None else row[a]
+
+    def _count(self, key, a: int) -> None:
+        row = self._m.get(key)
+        if row is None:
+            row = self._m[key] = [0] * self.n_actions
+        row[a] += 1
+        self._n[key] = self._n.get(key, 0) + 1
+
+    # ---------------------------------------------------------------- learning
+    def begin_episode(self) -> None:
+        """Clear the eligibility traces (call at the start of every training episode)."""
+        self._traces = {}
+        self._t0 = self._t1 = 0
+
+    @property
+    def n_traced(self) -> int:
+        """Tabular: number of traced (key, action) pairs; linear: live trace entries (one per
+        visit and active tile, so a tile-action pair visited twice counts twice)."""
+        if self.linear:
+            return self._t1 - self._t0
+        return len(self._traces)
+
+    def trace(self, state, a: int) -> float:
+        """Current eligibility e(s, a) (tabular) or the summed eligibility of the active
+        tiles' weights for action a (linear)."""
+        if self.linear:
+            idx = self._tidx[self._t0:self._t1]
+            c = self._tcoef[self._t0:self._t1]
+            flat = np.asarray(state.tiles, dtype=np.intp) * self.n_actions + a
+            return float(sum(c[idx == f].sum() for f in flat))
+        return self._traces.get((state.key, a), 0.0)
+
+    def _check_action(self, a, name: str) -> int:
+        if not (0 <= a < self.n_actions) or a != int(a):
+            raise ValueError(f"{name} must be an action in 0..{self.n_actions - 1}, got {a}")
+        return int(a)
+
+    def _learn(self, s, a: int, delta: float, decay: float) -> None:
+        """e(s, a) += 1; Q += step * delta * e; e *= decay (drop below threshold)."""
+        tr = self._traces
+        thr = self.trace_threshold
+        step = self._step * delta
+        if self.linear:
+            # trace buffer: one entry per (visit, active tile), oldest first, so the
+            # coefficients are non-decreasing and dropping below the threshold cuts a prefix
+            t0, t1 = self._t0, self._t1
+            n_new = len(s.tiles)
+            if t1 + n_new > self._tidx.shape[0]:
+                live = t1 - t0
+                cap = max(2 * (live + n_new), self._tidx.shape[0])
+                idx_buf = np.empty(cap, dtype=np.intp)
+                coef_buf = np.empty(cap, dtype=np.float64)
+                idx_buf[:live] = self._tidx[t0:t1]
+                coef_buf[:live] = self._tcoef[t0:t1]
+                self._tidx, self._tcoef = idx_buf, coef_buf
+                t0, t1 = 0, live
+            tidx = self._tidx
+            tidx[t1:t1 + n_new] = s.tiles
+            tidx[t1:t1 + n_new] *= self.n_actions
+            tidx[t1:t1 + n_new] += a
+            coef = self._tcoef
+            coef[t1:t1 + n_new] = 1.0
+            t1 += n_new
+            c = coef[t0:t1]
+            np.add.at(self._wflat, tidx[t0:t1], step * c)
+            if decay == 0.0:
+                self._t0 = self._t1 = 0
+                return
+            c *= decay
+            if c[0] < thr:
+                t0 += int(np.searchsorted(c, thr))
+            if t0 == t1:
+                t0 = t1 = 0
+            self._t0, self._t1 = t0, t1
+            return
+        key = s.key
+        table = self.table
+        if key not in table:
+            table[key] = list(self._zero)
+        p = (key, a)
+        tr[p] = tr.get(p, 0.0) + 1.0
+        if decay == 0.0:
+            for (k, b), e in tr.items():
+                table[k][b] += step * e
+            self._traces = {}
+            return
+        dead = None
+        for p, e in tr.items():
+            table[p[0]][p[1]] += step * e
+            e *= decay
+            if e < thr:
+                if dead is None:
+                    dead = [p]
+                else:
+                    dead.append(p)
+            else:
+                tr[p] = e
+        if dead is not None:
+            for p in dead:
+                del tr[p]
+
+    def update(self, s, a: int, reward: float, s_next, a_next: int, k: int = 1) -> None:
+        """One TD(lambda) step for the transition (s, a) -> (s_next, a_next), k cycles apart."""
+        if not (0 <= a < self.n_actions):
+            self._check_action(a, "a")
+        if not (0 <= a_next < self.n_actions):
+            self._check_action(a_next, "a_next")
+        if k < 1:
+            raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
+        q_next = self._qlist(s_next)
+        gk = self.gamma if k == 1 else self.gamma ** k
+        decay = gk * self.lam
+        if self._watkins:
+            target = max(q_next)
+            if q_next[a_next] != target:
+                decay = 0.0
+        else:
+            target = q_next[a_next]
+        delta = reward + gk * target - self._qlist(s)[a]
+        self._count(s.key, a)
+        self._learn(s, a, delta, decay)
+
+    def update_terminal(self, s, a: int, reward: float, k: int = 1) -> None:
+        """The last step of an episode: delta = reward - Q(s, a); traces are cleared."""
+        if not (0 <= a < self.n_actions):
+            self._check_action(a, "a")
+        if k < 1:
+            raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
+        delta = reward - self._qlist(s)[a]
+        self._count(s.key, a)
+        self._learn(s, a, delta, 0.0)
+
+    # ---------------------------------------------------------------- persistence
+    @property
+    def params(self) -> dict:
+        """Constructor parameters (without n_actions, rep, rng)."""
+        return {"alpha": self.alpha, "gamma": self.gamma, "lam": self.lam, "epsilon": self.epsilon,
+                "explore_probs": self.explore_probs, "tie_order": self.tie_order,
+                "trace_threshold": self.trace_threshold}
+
+    def save(self, path) -> str:
+        """Write the agent to an ``.npz`` (allow_pickle=False); returns the path written.
+        Traces are not saved (save between episodes).  See :mod:`learners.persistence`."""
+        from .persistence import save_agent
+        return save_agent(self, path)
+
+    @classmethod
+    def load(cls, path, rng: np.random.Generator | None = None):
+        """Load an agent saved by :meth:`save`; it must be of this class."""
+        from .persistence import load_agent
+        agent = load_agent(path, rng=rng)
+        if not isinstance(agent, cls):
+            raise ValueError(f"{path} holds a {type(agent).__name__}, not a {cls.__name__}")
+        return agent
+
+
+class SarsaLambda(_TDLambda):
+    """On-policy SARSA(lambda): target Q(s', a') for the action actually chosen in s'."""
+
+    algorithm = "sarsa_lambda"
+    _watkins = False
+
+
+class QLambda(_TDLambda):
+    """Watkins' Q(lambda): target max_b Q(s', b); traces cut after a non-greedy a'."""
+
+    algorithm = "q_lambda"
+    _watkins = True

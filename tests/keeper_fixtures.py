@@ -1,0 +1,27 @@
+"""Keeper classes for the load_keeper tests (imported by spec ``tests.keeper_fixtures:...``)."""
+
+from scripted_keeper.base import Move
+
+
+class CentreKeeper:
+    """A tiny valid keeper: always stands at (51.0, 0.0)."""
+
+    name = "centre"
+
+    def reset(self, rng) -> None:
+        self.rng = rng
+
+    def act(self, view) -> Move:
+        return Move(51.0, 0.0)
+
+
+class NoActKeeper:
+    """Not a keeper: it has a name and reset but no act."""
+
+    name = "no-act"
+
+    def reset(self, rng) -> None:
+        pass
+
+
+NOT_A_CLASS = 42
