@@ -4,6 +4,8 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
 
 - ``sim``: simulated HFO cycles/s, 3 attackers (random ball policy) v the keeper, and bare
   pymunk stepping of the same bodies with the same sub-steps (target >= 20,000 cycles/s);
+- ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
+  PettingZoo environments;
 - ``learners``: µs per agent decision (encode + act + update) (target < 20 µs for HFO);
 - ``advising``: µs per training decision of each strategy (3 tabular learners);
 - ``grid``: core steps/s and one protocol run of Spread (target < 10 s) and Predator-Prey (< 60 s),
@@ -47,6 +49,9 @@ def bench_train(episodes: int = 200, seed: int = 0) -> dict:
 
 SECTIONS = {
     "sim": ("hfo_sim.benchmarks.sim", "bench_sim", {"cycles": 5_000}),
+    "features": ("hfo_sim.features", "benchmark", {}),
+    "gym": ("hfo_sim.envs.gym_env", "benchmark", {}),
+    "parallel": ("hfo_sim.envs.parallel_env", "benchmark", {}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("advising", "bench", {}),
     "grid": ("hfo_sim.benchmarks.grid", "bench_grid", {}),

@@ -140,6 +140,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "reference HFO implementation does; none: ask at every decision (default: HFO reference, grids none)")
     p.add_argument("--offense", type=_positive_int("--offense"), default=None, help="HFO: attackers (default: 3)")
     p.add_argument("--grid-size", type=_positive_int("--grid-size"), default=None, help="Predator-Prey: N of the N x N grid (default: 10)")
+    p.add_argument("--max-steps", type=_positive_int("--max-steps"), default=None,
+                   help="episode limit: HFO frames_per_trial in cycles (default 200), Predator-Prey steps (default 2500), "
+                        "Spread steps (default 20)")
     p.add_argument("--record", choices=RECORD_CHOICES, default="none",
                    help="write rerun recordings (.rrd) of none, goal episodes, evaluation episodes or all episodes "
                         "to recordings/ (default: none)")
@@ -171,6 +174,8 @@ def configs_from_args(args) -> list[RunConfig]:
         if args.domain != "predator-prey":
             raise UsageError("--grid-size applies to --domain predator-prey only")
         options["size"] = args.grid_size
+    if args.max_steps is not None:
+        options["frames_per_trial" if args.domain == "hfo" else "max_steps"] = args.max_steps
     if len(set(methods)) != len(methods) or len(set(map(budget_str, budgets))) != len(budgets):
         raise UsageError("each --method and --budget may be given once")
     return [RunConfig(domain=args.domain, method=m, budget=b, episodes=episodes, eval_every=eval_every,

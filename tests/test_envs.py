@@ -12,6 +12,7 @@ import hfo_sim
 from hfo_sim.constants import REWARD, Action, Status
 from hfo_sim.envs.gym_env import HFOEnv
 from hfo_sim.envs.parallel_env import DECIDER_MASK, MOVE_MASK, parallel_env
+from scripted_keeper.simple import LineKeeper, StaticKeeper
 
 END_STATUSES = {s.name for s in Status if s != Status.IN_GAME}
 
@@ -53,9 +54,58 @@ def test_check_env_through_make():
     env = gymnasium.make("hfo_sim/HFO-v0", offense=3, teammate_policy="random")
     assert isinstance(env.unwrapped, HFOEnv)
     assert env.unwrapped.offense == 3 and env.unwrapped.teammate_policy == "random"
-    check_env(env.unwrapped, skip_render_check=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=True)
+    # the only complaint allowed is the checker's note that make() wrapped the env
+    assert all("different from the unwrapped version" in str(w.message) for w in caught)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
     obs, info = env.reset(seed=1)
     assert env.observation_space.contains(obs)
+    env.close()
+
+
+def test_reset_redraws_trials_that_end_before_attacker_0_kicks():
+    env = HFOEnv(offense=3, teammate_policy="shoot")
+    calls = []
+    game_reset = env.game.reset
+
+    def counting_reset(seed=None):
+        calls.append(seed)
+        game_reset(seed)
+    env.game.reset = counting_reset
+    for s in range(40):
+        obs, info = env.reset(seed=s)
+        assert not env.game.done and 0 in env.game.deciders() and obs[0] == 1.0
+    assert len(calls) > 40                        # some trials ended during the opening cycles
+    assert len(set(calls)) == len(calls)          # every retry is a fresh trial seed
+
+
+def test_teammates_play_the_named_policy():
+    env = HFOEnv(offense=3, teammate_policy="shoot")
+    sent = []
+    game_step = env.game.step
+
+    def spy(actions):
+        sent.append((list(env.game.deciders()), list(actions)))
+        return game_step(actions)
+    env.game.step = spy
+    env.reset(seed=4)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        a = int(rng.integers(1, 4))
+        _, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            env.reset()
+    assert any(0 not in dec for dec, _ in sent)   # teammates decided on their own
+    for dec, acts in sent:
+        for i, act in zip(dec, acts):
+            if i == 0:
+                assert act in (Action.PASS_NEAR, Action.PASS_FAR, Action.DRIBBLE)   # the learner's picks
+            else:
+                assert act == Action.SHOOT
 
 
 def test_spaces():
@@ -101,10 +151,28 @@ def test_gym_seeded_reproducibility_bit_for_bit():
 
 
 def test_gym_passes_kwargs_to_the_game():
-    env = HFOEnv(offense=2, frames_per_trial=50, untouched_time=30, deterministic=False, offense_on_ball=True)
+    keeper = StaticKeeper()
+    env = gymnasium.make("hfo_sim/HFO-v0", offense=2, keeper=keeper, frames_per_trial=50, untouched_time=30,
+                         deterministic=False, offense_on_ball=True).unwrapped
     g = env.game
+    assert g.keeper is keeper and g.n_agents == 2
     assert g.frames_per_trial == 50 and g.untouched_time == 30
     assert g.deterministic is False and g.offense_on_ball is True
+    env.reset(seed=0)
+    while True:
+        _, _, term, trunc, info = env.step(3)
+        if term or trunc:
+            break
+    assert g.episode_cycles <= 50
+
+
+def test_parallel_passes_kwargs_to_the_game():
+    keeper = LineKeeper()
+    env = parallel_env(offense=1, keeper=keeper, frames_per_trial=40, untouched_time=25, deterministic=False,
+                       offense_on_ball=True)
+    g = env.game
+    assert g.keeper is keeper and g.n_agents == 1 and env.possible_agents == ["offense_0"]
+    assert (g.frames_per_trial, g.untouched_time, g.deterministic, g.offense_on_ball) == (40, 25, False, True)
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -254,3 +322,19 @@ def test_parallel_seeded_reproducibility_bit_for_bit():
 def test_parallel_bad_arguments(kw):
     with pytest.raises(ValueError):
         parallel_env(**kw)
+
+
+def test_gym_out_of_time_is_a_truncation():
+    # far from goal, a static keeper, 15 cycles: dribbling runs out of time
+    env = HFOEnv(offense=1, keeper=StaticKeeper(), frames_per_trial=15)
+    ends = []
+    env.reset(seed=2)
+    for _ in range(5):
+        while True:
+            _, r, term, trunc, info = env.step(int(Action.DRIBBLE))
+            if term or trunc:
+                break
+        ends.append((info["status"], term, trunc, r))
+        env.reset()
+    assert ("OUT_OF_TIME", False, True, 0.0) in ends
+    assert all(trunc == (status == "OUT_OF_TIME") and term != trunc for status, term, trunc, _ in ends)

@@ -20,7 +20,7 @@ from hfo_sim.experiment import results
 
 TINY = {
     "hfo": ["--episodes", "6", "--eval-every", "3", "--eval-episodes", "3"],
-    "predator-prey": ["--episodes", "4", "--eval-every", "2", "--grid-size", "6"],
+    "predator-prey": ["--episodes", "4", "--eval-every", "2", "--grid-size", "6", "--max-steps", "300"],
     "spread": ["--episodes", "40", "--eval-every", "20", "--eval-episodes", "5"],
 }
 

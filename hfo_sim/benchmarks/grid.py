@@ -141,9 +141,14 @@ def pp_run(episodes: int = 10_000, seed: int = 0) -> dict:
             "pp_steps_per_s_with_learners": sum(lengths) / dt}
 
 
-def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_episodes: int = 1_000,
+def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_episodes: int = 20,
                seed: int = 0) -> dict:
-    """All grid timings (see the module docstring); runs take about 10 minutes on one core by default."""
+    """All grid timings (see the module docstring); about a minute on one core with the defaults.
+
+    ``pp_episodes`` defaults to 20: untrained predators almost never capture on the
+    10 x 10 torus, so early episodes run the full 2,500 steps and a full 10,000-episode
+    run would take hours; the 20 are timed and extrapolated.
+    """
     out: dict = {}
     out["pp_core_steps_per_s"] = core_steps_per_s(PredatorPreyCore(), core_steps, seed)
     out["pp_core_bare_steps_per_s"] = core_steps_per_s(PredatorPreyCore(), core_steps, seed, observe=False)

@@ -168,3 +168,27 @@ class HFOEnv(gym.Env):
 
     def render(self):
         return None
+
+
+def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
+    """Throughput of HFOEnv with random ball actions (for ``python -m hfo_sim.bench``).
+
+    Returns env steps (decisions) per second, simulated cycles per second and
+    episodes run, over ``n_steps`` steps of ``offense`` attackers (scripted teammates).
+    """
+    import time
+
+    env = HFOEnv(offense=offense)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    cycles = 0
+    episodes = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        _, _, term, trunc, info = env.step(int(rng.integers(4)))
+        cycles += info["cycles"]
+        if term or trunc:
+            episodes += 1
+            cycles += env.reset()[1]["cycles"]
+    dt = time.perf_counter() - t0
+    return {"gym_steps_per_s": n_steps / dt, "gym_cycles_per_s": cycles / dt, "gym_episodes": episodes}

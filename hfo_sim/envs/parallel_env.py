@@ -25,7 +25,7 @@ agents ``offense_0 .. offense_{n-1}`` against the goalkeeper.
   OUT_OF_BOUNDS; ``truncations`` at OUT_OF_TIME. ``infos[agent]``:
   ``{"status": Status name, "cycles": cycles simulated by this step}``.
 - ``reset(seed)``: seeds the environment's generator, which draws each trial
-  seed. If a trial ends during its opening MOVE cycles (before any attacker can
+  seed (``reset()`` continues it; before any seed it is seeded from OS entropy). If a trial ends during its opening MOVE cycles (before any attacker can
   kick), the next trial seed is drawn and the reset repeats.
 
 Keyword arguments go to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
@@ -169,3 +169,23 @@ class HFOParallelEnv(ParallelEnv):
 def parallel_env(offense: int = 3, **kwargs) -> HFOParallelEnv:
     """A PettingZoo ``ParallelEnv`` of ``offense`` attackers (1-4) against the keeper; kwargs as HFOParallelEnv."""
     return HFOParallelEnv(offense=offense, **kwargs)
+
+
+def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
+    """Throughput of the PettingZoo env with masked random actions (for ``python -m hfo_sim.bench``)."""
+    import time
+
+    env = HFOParallelEnv(offense=offense)
+    rng = np.random.default_rng(seed)
+    obs, infos = env.reset(seed=seed)
+    cycles = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        actions = {a: (int(rng.integers(4)) if obs[a]["action_mask"][0] else _MOVE) for a in env.agents}
+        obs, _, _, _, infos = env.step(actions)
+        cycles += infos["offense_0"]["cycles"]
+        if not env.agents:
+            obs, infos = env.reset()
+            cycles += infos["offense_0"]["cycles"]
+    dt = time.perf_counter() - t0
+    return {"parallel_steps_per_s": n_steps / dt, "parallel_cycles_per_s": cycles / dt}
