@@ -11,6 +11,7 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
 - ``grid``: core steps/s and one protocol run of Spread (target < 10 s) and Predator-Prey (< 60 s),
   with the whole paper sweep extrapolated;
 - ``recording``: cycles/s with and without rerun recording;
+- ``report``: time to load a sweep's run files and write the report;
 - ``train``: one HFO run of the paper protocol with PSAF, shortened, extrapolated to 10,000 episodes.
 
 Prints one JSON object per section; ``--json FILE`` also writes them all to FILE.
@@ -56,6 +57,7 @@ SECTIONS = {
     "advising": ("advising", "bench", {}),
     "grid": ("hfo_sim.benchmarks.grid", "bench_grid", {}),
     "recording": ("hfo_sim.benchmarks.recording", "bench_recording", {}),
+    "report": ("hfo_sim.report", "bench_report", {"n_runs": 4, "n_points": 100}),
     "train": (__name__, "bench_train", {"episodes": 40}),
 }
 

@@ -262,6 +262,9 @@ def summarise(cr: ConfigRuns) -> dict:
     counts = cr.event_counts()
     row["events_mean"], row["events_ci95"], _ = mean_ci(counts)
     row["events_total"] = int(counts.sum())
+    if cr.events and all("used" in ev or _n_events(ev) == 0 for ev in cr.events):
+        used = [int(np.count_nonzero(ev["used"])) if "used" in ev else 0 for ev in cr.events]
+        row["events_used_mean"] = sum(used) / len(used)
     return row
 
 
@@ -304,10 +307,12 @@ def pairwise_tests(configs: list[ConfigRuns]) -> list[PairTest]:
     for cr in configs:
         cells.setdefault((cr.domain, cr.budget), []).append(cr)
     for (domain, budget), group in cells.items():
-        for i, ca in enumerate(group):
-            for cb in group[i + 1:]:
-                for m in ca.metrics:
-                    if m not in cb.metrics:
+        primary = group[0].primary
+        metrics = [primary] + [m for m in dict.fromkeys(m for c in group for m in c.metrics) if m != primary]
+        for m in metrics:
+            for i, ca in enumerate(group):
+                for cb in group[i + 1:]:
+                    if m not in ca.metrics or m not in cb.metrics:
                         continue
                     sa, sb = run_statistics(ca, m), run_statistics(cb, m)
                     ma, _, na = mean_ci(sa)
@@ -410,39 +415,51 @@ def plot_budget(group: list[ConfigRuns], path: Path) -> Path:
     return _save(fig, path)
 
 
-def _log_edges(values: np.ndarray, n_bins: int = 30) -> np.ndarray:
-    """Bin edges over 1 + count, log-spaced from 1 to the largest 1 + count (counts are >= 0)."""
-    top = max(float(values.max()) + 1.0, 2.0) if len(values) else 2.0
-    return np.geomspace(1.0, top * 1.0001, n_bins + 1)
+def _visit_edges(counts: np.ndarray, n_bins: int = 30) -> np.ndarray:
+    """Bin edges in log10(1 + count) coordinates: about ``n_bins`` log-spaced bins whose bounds are
+    whole counts (the first bins hold single counts 0, 1, 2, ...), the last one above the largest count."""
+    top = float(counts.max()) if len(counts) else 1.0
+    bounds = np.unique(np.floor(np.geomspace(1.0, top + 2.0, n_bins + 1))) - 1.0
+    return np.log10(1.0 + bounds)
+
+
+def _visit_axis(axis, top: float) -> None:
+    """Ticks of a log10(1 + count) axis labelled with the counts 0, 1, 10, 100, ..."""
+    counts = [0] + [10 ** k for k in range(int(math.floor(top)) + 1)]
+    axis.set_ticks([math.log10(1 + c) for c in counts], labels=[f"{c:,}" for c in counts])
 
 
 def plot_visits(cr: ConfigRuns, path: Path) -> Path:
     """Sharing events of one configuration (all runs pooled) by the visit counts of partaker and sharer:
     histograms (top) and 2-D histograms partaker vs sharer (bottom), for the state (n_visit) and the
-    state-action pair (m_visit), as the PSAF paper's visit-count figures; axes show 1 + count, log scale."""
+    state-action pair (m_visit), as the PSAF paper's visit-count figures. Counts are binned on
+    log10(1 + count) (linear axes with count labels; log axes cost seconds of tick layout)."""
     from matplotlib.colors import LogNorm
 
     fig = _figure(10.0, 8.0)
     axes = fig.subplots(2, 2)
     for col, (what, name) in enumerate((("n", "state visits n_visit"), ("m", "state-action visits m_visit"))):
-        pa = cr.pooled_events(f"partaker_{what}_visit").astype(np.float64)
-        sh = cr.pooled_events(f"sharer_{what}_visit").astype(np.float64)
-        edges = _log_edges(np.concatenate([pa, sh]))
+        pa_counts = cr.pooled_events(f"partaker_{what}_visit").astype(np.float64)
+        sh_counts = cr.pooled_events(f"sharer_{what}_visit").astype(np.float64)
+        edges = _visit_edges(np.concatenate([pa_counts, sh_counts]))
+        pa, sh = np.log10(1.0 + pa_counts), np.log10(1.0 + sh_counts)
         ax = axes[0, col]
-        ax.hist(pa + 1.0, bins=edges, alpha=0.6, label="partaker")
-        ax.hist(sh + 1.0, bins=edges, alpha=0.6, label="sharer")
-        ax.set_xscale("log")
-        ax.set_xlabel(f"1 + {name}")
+        ax.hist(pa, bins=edges, alpha=0.6, histtype="stepfilled", label="partaker")
+        ax.hist(sh, bins=edges, alpha=0.6, histtype="stepfilled", label="sharer")
+        _visit_axis(ax.xaxis, edges[-1])
+        ax.set_xlabel(name + " (log scale)")
         ax.set_ylabel("sharing events")
         ax.legend(fontsize="small")
         ax = axes[1, col]
-        if len(pa):
-            h = ax.hist2d(pa + 1.0, sh + 1.0, bins=[edges, edges], norm=LogNorm(), cmap="viridis")
+        if len(pa) and len(pa) == len(sh):
+            h = ax.hist2d(pa, sh, bins=[edges, edges], norm=LogNorm(), cmap="viridis")
             fig.colorbar(h[3], ax=ax, label="sharing events")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(f"1 + partaker {name}")
-        ax.set_ylabel(f"1 + sharer {name}")
+        ax.set_xlim(edges[0], edges[-1])
+        ax.set_ylim(edges[0], edges[-1])
+        _visit_axis(ax.xaxis, edges[-1])
+        _visit_axis(ax.yaxis, edges[-1])
+        ax.set_xlabel(f"partaker {name}")
+        ax.set_ylabel(f"sharer {name}")
     fig.suptitle(f"{cr.domain}: {cr.config_id}, {len(cr.pooled_events(VISIT_COLUMNS[0]))} sharing events "
                  f"over {cr.n_runs} runs")
     return _save(fig, path)
@@ -489,9 +506,10 @@ def _markdown(root: Path, manifest: dict, configs: list[ConfigRuns], rows: list[
         lines += [f"Command: `{' '.join(cmd) if isinstance(cmd, list) else cmd}`", ""]
     lines += [f"{len(configs)} configurations, {sum(c.n_runs for c in configs)} finished runs. "
               "Intervals are 95% Student-t (n-1 dof) over runs; AUC is the trapezoid rule over the "
-              "evaluation points at unit spacing; HFO TG (NaN where no goal) is summarised by the mean "
-              "over evaluation points with a value instead of an AUC. Budget spent is `spent_give` at the "
-              "end of training; events are sharing events per run.", ""]
+              "evaluation points at unit spacing"
+              + ("; HFO TG (NaN where no goal) is summarised by the mean over evaluation points with a "
+                 "value instead of an AUC" if any(c.domain == "hfo" and "tg" in c.metrics for c in configs) else "")
+              + ". Budget spent is `spent_give` at the end of training; events are sharing events per run.", ""]
     for domain in dict.fromkeys(c.domain for c in configs):
         drows = [r for r, c in zip(rows, configs) if c.domain == domain]
         metrics = configs[[c.domain for c in configs].index(domain)].metrics
@@ -561,6 +579,12 @@ def make_report(root, out=None, zoom_from: float | None = None) -> Path:
     if not loaded:
         raise ValueError(f"{root}: no finished runs (no runs/<config_id>/run_*.npz)")
     configs = group_runs(loaded)
+    if zoom_from is not None:
+        for domain in dict.fromkeys(c.domain for c in configs):
+            last = max(int(c.eval_episode[-1]) for c in configs if c.domain == domain)
+            if zoom_from >= last:
+                raise ValueError(f"zoom_from {zoom_from:g} is not allowed; the last evaluation episode of "
+                                 f"{domain} is {last}, so use a training episode below it")
     out = Path(out) if out is not None else root / "report"
     out.mkdir(parents=True, exist_ok=True)
 
@@ -602,6 +626,49 @@ def make_report(root, out=None, zoom_from: float | None = None) -> Path:
     os.replace(tmp, md)
     results.write_tidy_csvs(root)
     return out
+
+
+# --------------------------------------------------------------------------- benchmark
+
+def bench_report(n_runs: int = 10, n_points: int = 500, n_events: int = 1000, seed: int = 0) -> dict:
+    """Time :func:`make_report` on a synthetic HFO sweep (3 budgets x 4 methods, ``n_runs`` runs of
+    ``n_points`` evaluation points, ``n_events`` sharing events per sharing run) in a temporary folder.
+    Returns seconds for loading + statistics, the whole report, and the figure count."""
+    import tempfile
+    import time
+
+    from hfo_sim.experiment.config import RunConfig
+
+    rng = np.random.default_rng(seed)
+    episodes = np.arange(1, n_points + 1) * 20
+    with tempfile.TemporaryDirectory(prefix="hfo_sim_bench_report_") as tmp:
+        root = Path(tmp)
+        for budget in (math.inf, 150, 50):
+            for method in METHODS:
+                cfg = RunConfig(domain="hfo", method=method, budget=budget)
+                k = 0 if method == "multi-iql" else n_events
+                for r in range(n_runs):
+                    give = np.sort(rng.integers(0, 150, (n_points, 3)), axis=0)
+                    arrays = {"eval_episode": episodes, "spent_give": give, "spent_ask": give,
+                              "metric_gp": np.clip(np.linspace(5, 40, n_points) + rng.normal(0, 5, n_points), 0, 100),
+                              "metric_tg": np.where(rng.random(n_points) < 0.1, np.nan,
+                                                    120 + rng.normal(0, 10, n_points))}
+                    for col in ("episode", "step", "partaker", "sharer", "state_id", "action") + VISIT_COLUMNS:
+                        arrays[f"event_{col}"] = rng.integers(0, 1000, k)
+                    meta = dict(config=cfg.to_dict(), config_id=cfg.config_id, run=r, seed=r, n_agents=3,
+                                metrics=["gp", "tg"], elapsed_s=0.0)
+                    results.write_run(results.run_path(root, cfg.config_id, r), meta, arrays)
+        results.write_manifest(root, {"configs": []})
+        t0 = time.perf_counter()
+        configs = group_runs(results.load_all(root))
+        [summarise(c) for c in configs]
+        pairwise_tests(configs)
+        t1 = time.perf_counter()
+        out = make_report(root)
+        t2 = time.perf_counter()
+        n_png = len(list(out.glob("*.png")))
+    return {"runs": n_runs * 12, "eval_points": n_points, "load_and_statistics_s": t1 - t0,
+            "make_report_s": t2 - t1, "figures": n_png}
 
 
 # --------------------------------------------------------------------------- CLI

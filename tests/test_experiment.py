@@ -78,13 +78,15 @@ def test_tiny_sweep_files_and_report(tmp_path, domain):
         per_config.setdefault(meta["config_id"], []).append(curve)
     # the report's numbers come from the run files
     summary = list(csv.DictReader(open(out / "report" / "summary.csv")))
-    by_id = {row["config_id"]: row for row in summary if row.get("metric", metric) == metric}
+    by_id = {row["config_id"]: row for row in summary}
     assert sorted(by_id) == sorted(per_config)
     for cid, curves in per_config.items():
-        auc = np.mean([np.trapezoid(c, dx=1.0) for c in curves])
         row = by_id[cid]
-        auc_col = next(k for k in row if k.startswith("auc") and "mean" in k) if "auc" not in row else "auc"
-        assert float(row[auc_col]) == pytest.approx(auc, rel=1e-6, abs=1e-9)
+        assert row["primary_metric"] == metric and int(row["runs"]) == len(curves)
+        auc = np.mean([np.trapezoid(c, dx=1.0) for c in curves])
+        assert float(row[f"{metric}_auc_mean"]) == pytest.approx(auc, rel=1e-9, abs=1e-12)
+        final = np.mean([c[-1] for c in curves])
+        assert float(row[f"{metric}_final_mean"]) == pytest.approx(final, rel=1e-9, abs=1e-12)
     assert (out / "report" / "summary.md").is_file()
     assert list((out / "report").glob("*.png"))
     # tidy CSVs that pandas reads

@@ -72,6 +72,7 @@ def _events(n: int, rng: np.random.Generator, kind: str) -> dict[str, np.ndarray
     cols["action"] = rng.integers(0, 4, n)
     cols["value"] = np.full(n, NAN) if kind == "advice" else rng.normal(size=n)
     cols["kind"] = np.array([kind] * n, dtype="<U8")
+    cols["used"] = np.arange(n) % 2 == 0  # rows 0, 2, 4, ... were used
     return {f"event_{k}": v for k, v in cols.items()}
 
 
@@ -200,6 +201,16 @@ def test_welch_test_against_formula_and_na_cases():
     assert report.welch_test([2.0, 2.0], [3.0, 3.0]) is None
 
 
+def test_visit_bins_hold_whole_counts_and_the_largest():
+    counts = np.array([0, 1, 2, 3, 7, 499, 500])
+    edges = report._visit_edges(counts)
+    bounds = np.rint(10 ** edges - 1).astype(int)
+    assert bounds[:4].tolist() == [0, 1, 2, 3] and bounds[-1] == 501
+    assert np.all(np.diff(edges) > 0)
+    hist, _ = np.histogram(np.log10(1.0 + counts), bins=edges)
+    assert hist.sum() == len(counts) and hist[:3].tolist() == [1, 1, 1]
+
+
 # ---------------------------------------------------------------- the report's numbers
 
 def test_summary_rows_auc_final_budget_events(sweep):
@@ -228,6 +239,8 @@ def test_summary_rows_auc_final_budget_events(sweep):
         assert float(r["spent_ask_team_mean"]) == pytest.approx(2 * sum(teams) / len(teams))
         assert int(r["events_total"]) == sum(N_EVENTS[cid])
         assert float(r["events_mean"]) == pytest.approx(sum(N_EVENTS[cid]) / len(N_EVENTS[cid]))
+        used = [(k + 1) // 2 for k in N_EVENTS[cid]]
+        assert float(r["events_used_mean"]) == pytest.approx(sum(used) / len(used))
     # psaf_b150: every team spent exactly 60, so the interval has zero width
     assert float(rows["psaf_b150"]["spent_give_team_ci95"]) == 0.0
     for cid, pm in TG_POINTMEAN.items():
@@ -241,6 +254,7 @@ def test_pairwise_tests_welch_p_verdict_and_better(sweep):
     _, _, _, tests, _ = sweep
     by = {(t["budget"], t["metric"], t["method_a"], t["method_b"]): t for t in tests}
     assert len(tests) == 2 * (3 + 1)  # (3 pairs at 150 + 1 at inf) x (gp, tg)
+    assert [t["metric"] for t in tests] == ["gp", "tg"] + ["gp"] * 3 + ["tg"] * 3  # primary metric first
     t = by[("150", "gp", "psaf", "adhoctd")]
     et, ep = hand_welch(GP_AUC["psaf_b150"], GP_AUC["adhoctd_b150"])
     assert float(t["t"]) == pytest.approx(et, rel=1e-9) and float(t["p"]) == pytest.approx(ep, rel=1e-7)
@@ -304,7 +318,7 @@ def test_cli_zoom_out_and_second_domain(tmp_path, capsys):
     assert report.main([str(root), "--out", str(out), "--zoom-from", "60"]) == 0
     assert capsys.readouterr().out.strip() == str(out / "summary.md")
     md = (out / "summary.md").read_text()
-    assert "## spread" in md and "from episode 60" in md
+    assert "## spread" in md and "from episode 60" in md and "HFO TG" not in md
     row = read_csv(out / "summary.csv")[0]
     em, eh = hand_ci([-0.7 - 0.35 - 0.05 + 0.2, -0.7 - 0.35 + 0.05 + 0.2])  # -0.9, -0.8
     assert float(row["ars_auc_mean"]) == pytest.approx(em) and float(row["ars_auc_ci95"]) == pytest.approx(eh)
@@ -336,6 +350,8 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys):
     _fails([str(tmp_path)], capsys, "not a readable run file")
     _fails([str(tmp_path), "--zoom-from", "-5"], capsys, "training episode >= 0")
     _fails([], capsys, "results_dir")
+    build_spread(tmp_path / "ok")
+    _fails([str(tmp_path / "ok"), "--zoom-from", "100"], capsys, "last evaluation episode of spread is 100")
     with pytest.raises(TypeError, match="root must be a path"):
         report.make_report(42)
     with pytest.raises(ValueError, match="zoom_from"):

@@ -141,19 +141,18 @@ def write_tidy_csvs(root: Path) -> dict[str, Path]:
         cfg = meta["config"]
         head = [meta["config_id"], cfg["method"], cfg["budget"], meta["run"]]
         episodes = a["eval_episode"]
+        eps = episodes.tolist()
         for m in meta["metrics"]:
-            for p, (ep, v) in enumerate(zip(episodes, a[f"metric_{m}"])):
-                tables["curves"].append(head + [p, int(ep), m, float(v)])
-        for p, ep in enumerate(episodes):
-            for i in range(a["spent_ask"].shape[1]):
-                tables["budget"].append(head + [p, int(ep), i, int(a["spent_ask"][p, i]), int(a["spent_give"][p, i])])
+            tables["curves"].extend(head + [p, ep, m, v] for p, (ep, v) in enumerate(zip(eps, a[f"metric_{m}"].tolist())))
+        asks, gives = a["spent_ask"].tolist(), a["spent_give"].tolist()
+        for p, ep in enumerate(eps):
+            tables["budget"].extend(head + [p, ep, i, asks[p][i], gives[p][i]] for i in range(len(asks[p])))
         cols = sorted(k[len("event_"):] for k in a if k.startswith("event_"))
         if cols and not event_cols:
             event_cols = cols
         if cols:
-            n = len(a[f"event_{cols[0]}"])
-            for r in range(n):
-                tables["events"].append(head + [a[f"event_{c}"][r].item() for c in event_cols])
+            columns = [a[f"event_{c}"].tolist() for c in event_cols]
+            tables["events"].extend(head + list(row) for row in zip(*columns))
     headers = {
         "curves": ["config_id", "method", "budget", "run", "eval_point", "episode", "metric", "value"],
         "budget": ["config_id", "method", "budget", "run", "eval_point", "episode", "agent", "spent_ask", "spent_give"],
