@@ -13,9 +13,6 @@ from .experiment.config import DOMAINS
 #: HFO: the six features, each covered by 10 one-dimensional tiles (the reference implementation).
 HFO_REPRESENTATION = {"kind": "one_d_tiles"}
 
-#: Evaluation tie order of the reference HFO implementation: SHOOT, DRIBBLE, PASS_FAR, PASS_NEAR.
-HFO_TIE_ORDER = (0, 3, 2, 1)
-
 
 def make_domain(name: str, seed: int | None = None, **options):
     """A fresh domain core; ``options`` go to its constructor (e.g. ``offense=3``, ``size=10``)."""

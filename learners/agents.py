@@ -28,6 +28,12 @@ and the PSAF paper use them (alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
 * Every random draw is ``rng.random()`` on the Generator given at construction.
 * Counters: ``update`` / ``update_terminal`` increment ``m_visit(s, a)`` and ``n_visit(s)``
   for the taken pair, keyed by ``State.key``; ``n_visit(s) == sum_a m_visit(s, a)``.
+* Storage: tabular -- ``table``, a dict ``key -> list of n_actions floats`` that grows only on
+  ``update`` / ``set_q`` (unseen states read as zeros); linear -- ``weights`` (n_features,
+  n_actions) float64 (write it only through ``set_q`` / ``update``: Q(s, .) of the last state
+  read is cached until the next write).
+* ``save(path)`` / ``load(path)``: see :mod:`learners.persistence`; a loaded agent continues
+  the saved random stream unless given another Generator.
 """
 
 from __future__ import annotations
@@ -120,6 +126,7 @@ class _TDLambda:
             self.weights = np.zeros((int(rep.n_features), n), dtype=np.float64)
             self._wflat = self.weights.reshape(-1)
             self._step = self.alpha / n_active
+            self._qc_state = self._qc_val = None  # cache of the last Q(state, .); cleared on writes
         else:
             self.table: dict = {}
             self._step = self.alpha
@@ -134,7 +141,11 @@ class _TDLambda:
     def _qlist(self, state) -> list:
         """Q(state, .) as a list; for the tabular dict it is the stored row itself (do not mutate)."""
         if self.linear:
-            return self.weights.take(state.tiles, axis=0).sum(axis=0).tolist()
+            if state is self._qc_state:  # act(s') then update(s, a, r, s', a'): computed once
+                return self._qc_val
+            q = self.weights.take(state.tiles, axis=0).sum(axis=0).tolist()
+            self._qc_state, self._qc_val = state, q
+            return q
         return self.table.get(state.key, self._zero)
 
     def q_values(self, state) -> np.ndarray:
@@ -150,6 +161,7 @@ class _TDLambda:
             raise ValueError(f"value must be finite, got {value}")
         if self.linear:
             tiles, counts = np.unique(np.asarray(state.tiles, dtype=np.intp), return_counts=True)
+            self._qc_state = None
             d = v - float(self.weights[list(state.tiles), a].sum())
             self.weights[tiles, a] += d * counts / float((counts * counts).sum())
         else:
@@ -241,6 +253,7 @@ class _TDLambda:
         thr = self.trace_threshold
         step = self._step * delta
         if self.linear:
+            self._qc_state = None
             # trace buffer: one entry per (visit, active tile), oldest first, so the
             # coefficients are non-decreasing and dropping below the threshold cuts a prefix
             t0, t1 = self._t0, self._t1

@@ -140,12 +140,16 @@ def load_agent(path, rng: np.random.Generator | None = None):
             bitgen = bitgen_cls()
             bitgen.state = state
             rng = np.random.Generator(bitgen)
-        agent = classes[algorithm](n_actions, rep, rng=rng, **params)
+        try:
+            agent = classes[algorithm](n_actions, rep, rng=rng, **params)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{path}: bad saved parameters ({exc})") from None
         if agent.linear:
             w = _field(z, "weights", path)
             if w.shape != agent.weights.shape:
                 raise ValueError(f"{path}: weights shape {w.shape} does not match {agent.weights.shape}")
             agent.weights[...] = w
+            agent._qc_state = None
         else:
             keys = _unpack_keys(int(_field(z, "q_keys_kind", path)), _field(z, "q_keys_len", path),
                                 _field(z, "q_keys_data", path))

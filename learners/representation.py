@@ -190,7 +190,11 @@ class OneDTiles:
                 f"tiles must cover [{self.low}, {self.high}] without gaps: need offset <= width and "
                 f"low + offset*(n_tiles-1) + width > high, got offset={offset}, width={width}, n_tiles={n_tiles}"
             )
-        self._bases = [d * self.n_tiles for d in range(self.n_dims)]
+        # the merged bounds cut [low, high] into cells with a constant active set; a value in
+        # [bounds[j], bounds[j+1]) activates cells[d][j] (global ids), found with one bisect
+        self._bounds = sorted(set(self.tile_low) | set(self.tile_high))
+        cells = [tuple(self.active_tiles(0, b)) for b in self._bounds]
+        self._dim_cells = [[tuple(d * self.n_tiles + i for i in c) for c in cells] for d in range(self.n_dims)]
 
     @property
     def spec(self) -> dict:
@@ -208,28 +212,19 @@ class OneDTiles:
         else:
             vals = _float_vector(obs, self.n_dims, "OneDTiles").tolist()
         lo, hi = self.low, self.high
-        tlo, thi = self.tile_low, self.tile_high
+        bounds = self._bounds
         out = []
-        base = 0
-        nt = self.n_tiles
-        for v in vals:
+        for v, cells in zip(vals, self._dim_cells):
             if not (lo <= v <= hi):
                 if lo - RANGE_TOLERANCE <= v < lo:
                     v = lo
                 elif hi < v <= hi + RANGE_TOLERANCE:
                     v = hi
                 else:
-                    raise _range_error(base // nt, v, lo, hi)
-            out.extend(range(base + bisect_right(thi, v), base + bisect_right(tlo, v)))
-            base += nt
+                    raise _range_error(self._dim_cells.index(cells), v, lo, hi)
+            out += cells[bisect_right(bounds, v) - 1]
         t = tuple(out)
         return State(t, t)
-
-
-_M_TILING = np.uint64(0x9E3779B97F4A7C15)
-_FMIX1 = np.uint64(0xFF51AFD7ED558CCD)
-_FMIX2 = np.uint64(0xC4CEB9FE1A85EC53)
-_S33 = np.uint64(33)
 
 
 class TileCoding:
@@ -238,71 +233,89 @@ class TileCoding:
     Following Sutton's ``tiles3``: with ``T = n_tilings`` and ``u_d = (x_d - low) / tile_width``
     (tile units), ``q_d = floor(u_d * T)``; tiling ``t`` has coordinates
     ``c_{t,d} = (q_d + t * (2d + 1)) // T`` (the asymmetric displacements 1, 3, 5, ...
-    of Miller & Glanz / Sutton & Barto section 9.5.4), and its tile id is the deterministic
-    64-bit hash ``fmix64(t * K + sum_d c_{t,d} * M_d) % memory_size`` (``M_d`` odd
-    SplitMix64 constants, ``fmix64`` MurmurHash3's finaliser).  Distinct tiles may
-    collide; the learners handle a repeated id as a feature of value 2.
-    ``n_features = memory_size`` rows of weights (per action: memory_size * n_actions
-    float64, 8 * 2**16 * 5 B = 2.6 MB for the defaults and 5 actions).
+    of Miller & Glanz / Sutton & Barto section 9.5.4).  Its tile id is a deterministic
+    vector multiply-shift hash (Dietzfelbinger et al. 1997) mapped to the table by Lemire's
+    multiply-high range reduction:
+    ``h = (t * M_0 + sum_d c_{t,d} * M_{d+1}) mod 2**64``, ``id = ((h >> 32) * memory_size) >> 32``
+    with ``M`` odd SplitMix64 constants (:attr:`multipliers`).  Distinct tiles may collide;
+    the learners handle a repeated id as a feature of value 2.
+    ``n_features = memory_size`` (< 2**32) rows of weights: memory_size * n_actions float64,
+    8 B * 2**16 * 5 = 2.6 MB for the defaults and 5 actions.
+    ``n_dims=None`` fixes the dimension from the first observation encoded.
     ``key = tiles`` = the tuple of the ``n_tilings`` ids (tiling order).
     """
 
-    def __init__(self, n_dims: int, n_tilings: int = 8, tile_width: float = 0.5, low: float = -1.0,
+    def __init__(self, n_dims: int | None, n_tilings: int = 8, tile_width: float = 0.5, low: float = -1.0,
                  high: float = 1.0, memory_size: int = 2 ** 16):
-        self.n_dims = _check_positive_int("n_dims", n_dims)
         self.n_tilings = _check_positive_int("n_tilings", n_tilings)
         self.tile_width = float(tile_width)
         if not (math.isfinite(self.tile_width) and self.tile_width > 0):
             raise ValueError(f"tile_width must be a positive finite number, got {tile_width}")
         self.low, self.high = _check_range_params(low, high)
         self.memory_size = _check_positive_int("memory_size", memory_size, minimum=self.n_tilings)
+        if self.memory_size >= 2 ** 32:
+            raise ValueError(f"memory_size must be below 2**32, got {memory_size}")
         self.n_features = self.memory_size
         self.n_active = self.n_tilings
-        T, D = self.n_tilings, self.n_dims
+        self.n_dims = None
+        if n_dims is not None:
+            self._setup(_check_positive_int("n_dims", n_dims))
+
+    def _setup(self, n_dims: int) -> None:
+        """Fix the observation length (at construction, or from the first observation)."""
+        self.n_dims = n_dims
+        T, D = self.n_tilings, n_dims
         self._scale = T / self.tile_width
         self._disp = (np.arange(T, dtype=np.int64)[:, None] * (2 * np.arange(D, dtype=np.int64) + 1)[None, :])
+        self._shift = T.bit_length() - 1 if T & (T - 1) == 0 else None
         mult, h = [], 12345
-        for _ in range(D):
+        for _ in range(D + 1):
             h = _splitmix64(h)
             mult.append(h | 1)
-        self._mult = np.array(mult, dtype=np.uint64)
-        self._tiling_term = np.arange(T, dtype=np.uint64) * _M_TILING
+        self.multipliers = tuple(mult)  # M_0 (tiling), M_1 .. M_D (dims): odd 64-bit constants
+        self._mult = np.array([m - (1 << 64) if m >= 1 << 63 else m for m in mult[1:]], dtype=np.int64)
+        self._tiling_term = (np.arange(T, dtype=np.uint64) * np.uint64(mult[0])).view(np.int64)
         self._mem = np.uint64(self.memory_size)
+        self._s32 = np.uint64(32)
 
     @property
     def spec(self) -> dict:
         return {"kind": "tile_coding", "n_dims": self.n_dims, "n_tilings": self.n_tilings,
                 "tile_width": self.tile_width, "low": self.low, "high": self.high, "memory_size": self.memory_size}
 
-    def encode(self, obs) -> State:
-        """Observation (``n_dims`` floats in [low, high]) -> ``State(tiles, tiles)``."""
-        x = obs if (type(obs) is np.ndarray and obs.shape == (self.n_dims,) and obs.dtype == np.float64) \
-            else _float_vector(obs, self.n_dims, "TileCoding")
-        lo, hi = self.low, self.high
-        if not (x.min() >= lo and x.max() <= hi):  # also catches NaN
-            bad = ~((x >= lo - RANGE_TOLERANCE) & (x <= hi + RANGE_TOLERANCE))
-            if bad.any():
-                d = int(np.flatnonzero(bad)[0])
-                raise _range_error(d, float(x[d]), lo, hi)
-            x = np.clip(x, lo, hi)
-        q = np.floor((x - lo) * self._scale).astype(np.int64)
-        coords = ((q + self._disp) // self.n_tilings).astype(np.uint64)
-        return self._hash(coords)
+    def _coords(self, x: np.ndarray) -> np.ndarray:
+        q = ((x - self.low) * self._scale).astype(np.int64)  # truncation == floor: x >= low
+        c = q + self._disp
+        if self._shift is not None:
+            c >>= self._shift
+        else:
+            c //= self.n_tilings
+        return c
 
     def tile_coords(self, obs) -> np.ndarray:
         """The (n_tilings, n_dims) int64 tile coordinates ``c_{t,d}`` of an in-range observation."""
-        x = np.clip(_float_vector(obs, self.n_dims, "TileCoding"), self.low, self.high)
-        q = np.floor((x - self.low) * self._scale).astype(np.int64)
-        return (q + self._disp) // self.n_tilings
+        return self._coords(np.clip(_float_vector(obs, self.n_dims, "TileCoding"), self.low, self.high))
 
-    def _hash(self, coords: np.ndarray) -> State:
-        h = coords @ self._mult + self._tiling_term
-        h ^= h >> _S33
-        h *= _FMIX1
-        h ^= h >> _S33
-        h *= _FMIX2
-        h ^= h >> _S33
-        t = tuple((h % self._mem).tolist())
+    def encode(self, obs) -> State:
+        """Observation (``n_dims`` floats in [low, high]) -> ``State(tiles, tiles)``."""
+        if type(obs) is np.ndarray and obs.shape == (self.n_dims,) and obs.dtype == np.float64:
+            x = obs
+        else:
+            if self.n_dims is None:
+                shape = np.shape(obs)
+                if len(shape) != 1 or shape[0] < 1:
+                    raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
+                self._setup(shape[0])
+            x = _float_vector(obs, self.n_dims, "TileCoding")
+        lo, hi = self.low, self.high
+        vals = x.tolist()
+        if not (min(vals) >= lo and max(vals) <= hi) or math.isnan(sum(vals)):
+            for d, v in enumerate(vals):
+                if not (lo - RANGE_TOLERANCE <= v <= hi + RANGE_TOLERANCE):
+                    raise _range_error(d, v, lo, hi)
+            x = np.clip(x, lo, hi)
+        h = (self._coords(x) @ self._mult + self._tiling_term).view(np.uint64)
+        t = tuple((((h >> self._s32) * self._mem) >> self._s32).tolist())
         return State(t, t)
 
 
@@ -314,7 +327,7 @@ def make_representation(spec: dict, n_dims: int | None = None):
     ``{"kind": "one_d_tiles"}``, ``{"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5}``.
 
     ``n_dims`` (an extension of the contract) supplies the observation length when the
-    spec does not name it (TileCoding needs it; the grid domains' specs omit it).
+    spec does not name it; a TileCoding without it takes the length of its first observation.
     """
     if not isinstance(spec, dict):
         raise TypeError(f"representation spec must be a dict, got {type(spec).__name__}")
@@ -324,8 +337,8 @@ def make_representation(spec: dict, n_dims: int | None = None):
         raise ValueError(f"representation kind must be one of {sorted(_KINDS)}, got {kind!r}")
     if n_dims is not None and kw.get("n_dims") is None:
         kw["n_dims"] = n_dims
-    if kind == "tile_coding" and kw.get("n_dims") is None:
-        raise ValueError("tile_coding spec needs n_dims (in the spec or as make_representation(spec, n_dims=...))")
+    if kind == "tile_coding" and "n_dims" not in kw:
+        kw["n_dims"] = None  # fixed by the first observation
     if kind == "one_d_tiles" and kw.get("n_dims") is None:
         kw.pop("n_dims", None)
     try:

@@ -111,6 +111,18 @@ def test_tile_coding_coordinates_hand_computed():
     assert rep.tile_coords(np.array([0.3, -1.0])).tolist() == [[2, 0], [2, 0], [3, 1], [3, 2]]
 
 
+def test_tile_coding_hash_follows_the_documented_formula():
+    rep = TileCoding(3, n_tilings=8, tile_width=0.5, memory_size=1000)  # not a power of two
+    x = np.array([0.77, -0.12, -1.0])
+    coords = rep.tile_coords(x).tolist()
+    m = rep.multipliers
+    expected = []
+    for t, c in enumerate(coords):
+        h = (t * m[0] + sum(cd * m[d + 1] for d, cd in enumerate(c))) % 2 ** 64
+        expected.append(((h >> 32) * 1000) >> 32)
+    assert rep.encode(x).tiles == tuple(expected)
+
+
 def test_tile_coding_tiles_deterministic_and_in_memory():
     a = TileCoding(8, n_tilings=8, tile_width=0.5, memory_size=2 ** 16)
     b = TileCoding(8, n_tilings=8, tile_width=0.5, memory_size=2 ** 16)
@@ -122,7 +134,7 @@ def test_tile_coding_tiles_deterministic_and_in_memory():
         assert s.key == s.tiles and len(s.tiles) == 8
         assert all(0 <= t < 2 ** 16 for t in s.tiles)
     # fixed values: a change of the hash function must be a conscious decision (saved agents)
-    assert TileCoding(2, n_tilings=4).encode([0.3, -1.0]).tiles == (24904, 16593, 1030, 10626)
+    assert TileCoding(2, n_tilings=4).encode([0.3, -1.0]).tiles == (2074, 10796, 64070, 50771)
     assert a.n_features == 2 ** 16 and a.n_active == 8
 
 
@@ -142,6 +154,8 @@ def test_tile_coding_errors():
         rep.encode(np.array([0, 0, 0, 1.2]))
     with pytest.raises(ValueError, match=r"shape \(4,\)"):
         rep.encode(np.zeros(8))
+    with pytest.raises(ValueError, match="dim 2"):
+        rep.encode(np.array([0.5, 0.1, np.nan, 0.0]))
     with pytest.raises(ValueError, match="n_tilings"):
         TileCoding(4, n_tilings=0)
 
@@ -163,11 +177,20 @@ def test_make_representation_specs():
     assert make_representation(tc.spec).encode(x) == tc.encode(x)
 
 
+def test_tile_coding_dimension_from_first_observation():
+    rep = make_representation({"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5})  # a grid spec
+    assert rep.n_dims is None
+    x = np.linspace(-1, 1, 8)
+    s = rep.encode(x)
+    assert rep.n_dims == 8 and rep.spec["n_dims"] == 8
+    assert s == TileCoding(8, n_tilings=8, tile_width=0.5).encode(x)
+    with pytest.raises(ValueError, match=r"shape \(8,\)"):
+        rep.encode(np.zeros(6))
+
+
 def test_make_representation_errors():
     with pytest.raises(ValueError, match="kind must be one of"):
         make_representation({"kind": "neural"})
-    with pytest.raises(ValueError, match="n_dims"):
-        make_representation({"kind": "tile_coding", "n_tilings": 8})
     with pytest.raises(ValueError, match="bad key"):
         make_representation({"kind": "one_d_tiles", "tiles": 3})
     with pytest.raises(TypeError, match="dict"):

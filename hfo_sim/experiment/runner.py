@@ -42,11 +42,6 @@ import numpy as np
 from .config import PROTOCOLS, RunConfig
 from .. import domains
 
-#: Exploration pick of the reference HFO implementation, in Action order
-#: (SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE): SHOOT 1/3, PASS_NEAR 1/6, PASS_FAR 1/6, DRIBBLE 1/3.
-HFO_REFERENCE_EXPLORE = (1 / 3, 1 / 6, 1 / 6, 1 / 3)
-
-
 def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
     """The learners of one run (SARSA(λ) or Q(λ)) and their shared representation."""
     import learners
@@ -55,10 +50,10 @@ def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
     cls = learners.SarsaLambda if config.learner == "sarsa" else learners.QLambda
     explore = None
     tie_order = None
-    if config.domain == "hfo":
-        tie_order = domains.HFO_TIE_ORDER
+    if config.domain == "hfo":   # the reference HFO implementation's evaluation ties and exploratory pick
+        tie_order = learners.HFO_REFERENCE_TIE_ORDER
         if config.explore == "reference":
-            explore = HFO_REFERENCE_EXPLORE
+            explore = learners.HFO_REFERENCE_EXPLORE
     agents = [cls(n_actions, rep, alpha=config.alpha, gamma=config.gamma, lam=config.lam,
                   epsilon=config.epsilon, explore_probs=explore, tie_order=tie_order, rng=rngs[i])
               for i in range(n_agents)]
