@@ -100,6 +100,8 @@ class Tabular:
 
     n_features = None
     n_active = 1
+    #: at most this many encoded observations are memoised (a float observation's bytes -> State)
+    CACHE_SIZE = 1 << 16
 
     def __init__(self, scale: float | None = None, n_dims: int | None = None, low: float = -1.0, high: float = 1.0):
         if scale is not None:
@@ -114,6 +116,7 @@ class Tabular:
         if scale is not None:
             self._vmin = round(self.low * scale)
             self._radix = round(self.high * scale) - self._vmin + 1
+        self._cache: dict[bytes, State] = {}   # observation bytes -> State (tabular states are few)
 
     @property
     def spec(self) -> dict:
@@ -137,7 +140,18 @@ class Tabular:
                 raise ValueError(f"Tabular expects {self.n_dims} values, got {x.shape[0]}")
             key = tuple(x.tolist())
             return State(key, (int_tuple_hash(key),))
-        vals = obs.tolist() if type(obs) is np.ndarray and obs.ndim == 1 else np.asarray(obs, dtype=np.float64).tolist()
+        if type(obs) is np.ndarray and obs.dtype == np.float64:
+            raw = obs.tobytes()
+            cached = self._cache.get(raw)
+            if cached is not None:
+                return cached
+            state = self._encode_scaled(obs.tolist() if obs.ndim == 1 else obs)
+            if len(self._cache) < self.CACHE_SIZE:
+                self._cache[raw] = state
+            return state
+        return self._encode_scaled(np.asarray(obs, dtype=np.float64).tolist())
+
+    def _encode_scaled(self, vals) -> State:
         if not isinstance(vals, list):
             raise ValueError("Tabular with scale expects a 1-D float vector, got a scalar")
         if self.n_dims is not None and len(vals) != self.n_dims:

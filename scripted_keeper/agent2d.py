@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 
 from hfo_sim.constants import (BALL_DECAY, CATCHABLE_AREA, GOAL_HALF_WIDTH, KICKABLE_DISTANCE,
-                               PITCH_HALF_LENGTH, PITCH_HALF_WIDTH)
+                               PITCH_HALF_LENGTH)
 from scripted_keeper.base import Catch, Kick, KeeperView, Move
 
 #: Cycles the chase searches ahead (a 3.0 m/cycle kick has run 42 m after 30 cycles).
@@ -71,7 +71,7 @@ SHOT_DEPTH = 12.5
 SHOT_MAX_Y = 15.0
 SHOT_MIN_SPEED = 0.5
 SHOT_END_MARGIN = 2.0
-#: Clearing kick speed, m/cycle, and the courses tried (degrees from +x; all upfield or sideways).
+#: Clearing kick speed (m/cycle) and the distance (m) to the point the kick aims at.
 CLEAR_SPEED = 3.0
 CLEAR_DISTANCE = 20.0
 
@@ -86,7 +86,12 @@ _INV_1_MINUS_DECAY = 1.0 / (1.0 - BALL_DECAY)
 #: TRAVEL[k] = (1 - 0.94**k) / 0.06: the ball's displacement after k cycles per unit velocity.
 TRAVEL = tuple((1.0 - BALL_DECAY ** k) / (1.0 - BALL_DECAY) for k in range(CHASE_HORIZON + 1))
 
+#: (RUN_SPEED k + reach)**2 for the attackers' kick reach and the keeper's catch reach.
+_KICK_REACH2 = tuple((RUN_SPEED * k + _KICK_REACH) ** 2 for k in range(CHASE_HORIZON + 1))
+_CATCH_REACH2 = tuple((RUN_SPEED * k + _CATCH_REACH) ** 2 for k in range(CHASE_HORIZON + 1))
+
 _CATCH = Catch()
+#: Clearing courses tried, radians from +x (100-180 degrees, mirrored to the other side).
 _CLEAR_ANGLES = tuple(math.radians(a) for a in (100.0, 115.0, 130.0, 145.0, 160.0, 180.0))
 
 
@@ -96,24 +101,28 @@ def attacker_reach_cycle(attackers, bx: float, by: float, vx: float, vy: float, 
     ``attackers`` is a sequence of (x, y) pairs; an attacker reaches the ball at the
     first k with ``|p_k - attacker| <= RUN_SPEED * k + KICKABLE_DISTANCE``.
     """
+    # k = 0 for everyone first: the common case is an attacker with the ball at its feet
+    for ax, ay in attackers:
+        dx = bx - ax
+        dy = by - ay
+        if dx * dx + dy * dy <= _KICK_REACH2[0]:
+            return 0
     best = kmax + 1
-    # an attacker farther from the ball than the ball can run plus the attacker can
-    # run in kmax cycles cannot reach it: skip it without walking the path
     speed = math.sqrt(vx * vx + vy * vy)
     for ax, ay in attackers:
-        if best == 0:
+        if best <= 1:
             break
+        # farther than the ball and the attacker together can run before cycle `best`: cannot reach it
         dx = bx - ax
         dy = by - ay
         bound = RUN_SPEED * (best - 1) + _KICK_REACH + speed * TRAVEL[best - 1]
         if dx * dx + dy * dy > bound * bound:
             continue
-        for k in range(best):
+        for k in range(1, best):
             t = TRAVEL[k]
             dx = bx + vx * t - ax
             dy = by + vy * t - ay
-            r = RUN_SPEED * k + _KICK_REACH
-            if dx * dx + dy * dy <= r * r:
+            if dx * dx + dy * dy <= _KICK_REACH2[k]:
                 best = k
                 break
     return best
@@ -133,8 +142,7 @@ def keeper_reach_cycle(kx: float, ky: float, bx: float, by: float, vx: float, vy
             return kmax + 1
         dx = px - kx
         dy = by + vy * t - ky
-        r = RUN_SPEED * k + _CATCH_REACH
-        if dx * dx + dy * dy <= r * r:
+        if dx * dx + dy * dy <= _CATCH_REACH2[k]:
             return k
     return kmax + 1
 
@@ -281,17 +289,24 @@ def position_point(px: float, py: float) -> tuple[float, float]:
     return POSITION_LINE_X, y
 
 
-def benchmark_act(n_calls: int = 20000) -> dict:
-    """Time ``Agent2DKeeper.act`` on a fixed mix of positioning, shot and danger-area views.
+def benchmark_act(n_calls: int = 20000, game_trials: int = 100, seed: int = 0) -> dict:
+    """Time the keepers' ``act`` (microseconds per call; target under 5 for Agent2DKeeper).
 
-    Returns ``{"agent2d_act_us": mean microseconds per call, ...}`` per situation.
+    ``agent2d_act_<situation>_us``: one hand-set view (positioning, free ball, shot,
+    danger area) called ``n_calls`` times. ``<keeper>_act_game_us``: every view of
+    ``game_trials`` HFOGame trials (3 attackers, random ball policy, seeded),
+    recorded once and replayed to each keeper (Agent2DKeeper, LineKeeper, StaticKeeper).
     """
     import time
 
     import numpy as np
 
+    from hfo_sim.game import HFOGame
+    from hfo_sim.policies import random_ball_policy
+    from scripted_keeper.simple import LineKeeper, StaticKeeper
+
     keeper = Agent2DKeeper()
-    keeper.reset(np.random.default_rng(0))
+    keeper.reset(np.random.default_rng(seed))
     situations = {
         "position": ((49.8, 0.0), (30.0, 10.0), (0.4, -0.2)),
         "free_ball": ((49.8, 2.0), (20.0, -8.0), (1.2, 0.5)),
@@ -313,4 +328,30 @@ def benchmark_act(n_calls: int = 20000) -> dict:
         out[f"agent2d_act_{label}_us"] = us
         total += us
     out["agent2d_act_us"] = total / len(situations)
+
+    # views of real trials, recorded once
+    recorded = []
+
+    class _Recorder(Agent2DKeeper):
+        def act(self, v):
+            recorded.append(KeeperView(v.cycle, v.position.copy(), v.velocity.copy(), v.ball_position.copy(),
+                                       v.ball_velocity.copy(), v.attackers.copy(),
+                                       v.attacker_velocities.copy(), v.kickable, v.catchable))
+            return Agent2DKeeper.act(self, v)
+
+    game = HFOGame(offense=3, keeper=_Recorder(), seed=seed)
+    rng = np.random.default_rng(seed)
+    for trial in range(game_trials):
+        game.reset(seed + trial)
+        while not game.done:
+            dec = game.deciders()
+            game.step([int(random_ball_policy(game.observation(i), rng)) for i in dec])
+    out["game_views"] = len(recorded)
+    for k in (Agent2DKeeper(), LineKeeper(), StaticKeeper()):
+        k.reset(np.random.default_rng(seed))
+        act = k.act
+        start = time.perf_counter()
+        for v in recorded:
+            act(v)
+        out[f"{k.name}_act_game_us"] = (time.perf_counter() - start) / max(len(recorded), 1) * 1e6
     return out

@@ -25,6 +25,11 @@ from scripted_keeper.simple import LineKeeper, StaticKeeper
 #: The shipped keepers by name.
 KEEPERS = {"agent2d": Agent2DKeeper, "line": LineKeeper, "static": StaticKeeper}
 
+def _one_line(exc: BaseException) -> str:
+    """``Type: message`` of an exception on one line."""
+    return f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+
 _ALLOWED = "allowed: 'agent2d', 'line', 'static' or 'package.module:ClassName'"
 
 
@@ -49,7 +54,7 @@ def load_keeper(spec: str):
         module = importlib.import_module(module_name)
     except Exception as exc:  # any import failure, including errors raised by the module itself
         raise KeeperError(f"keeper spec {spec!r}: module {module_name!r} failed to import "
-                          f"({type(exc).__name__}: {exc})") from exc
+                          f"({_one_line(exc)})") from exc
     obj = module
     for part in attr.split("."):
         try:
@@ -57,11 +62,11 @@ def load_keeper(spec: str):
         except AttributeError as exc:
             raise KeeperError(f"keeper spec {spec!r}: {module_name!r} has no attribute {attr!r}") from exc
     if not isinstance(obj, type):
-        raise KeeperError(f"keeper spec {spec!r}: {attr!r} is a {type(obj).__name__}, not a keeper class")
+        raise KeeperError(f"keeper spec {spec!r}: {attr!r} is not a keeper class (it is of type {type(obj).__name__})")
     try:
         keeper = obj()
     except Exception as exc:
-        raise KeeperError(f"keeper spec {spec!r}: {attr}() raised {type(exc).__name__}: {exc}") from exc
+        raise KeeperError(f"keeper spec {spec!r}: {attr}() raised {_one_line(exc)}") from exc
     if not is_keeper(keeper):
         raise KeeperError(f"keeper spec {spec!r}: {attr} is not a keeper "
                           "(needs a str 'name' and methods reset(rng) and act(view))")

@@ -25,3 +25,18 @@ class NoActKeeper:
 
 
 NOT_A_CLASS = 42
+
+
+class RaisingInitKeeper:
+    """Its constructor fails, as a keeper needing arguments would."""
+
+    name = "raising-init"
+
+    def __init__(self, depth: float) -> None:
+        self.depth = depth
+
+    def reset(self, rng) -> None:
+        pass
+
+    def act(self, view) -> Move:
+        return Move(self.depth, 0.0)

@@ -237,6 +237,7 @@ def test_load_keeper_by_module_path(monkeypatch):
     "no_such_package_xyz.keepers:Keeper",           # module fails to import
     "keeper_fixtures:NoActKeeper",                  # not a keeper (no act)
     "keeper_fixtures:NOT_A_CLASS",                  # not a class
+    "keeper_fixtures:RaisingInitKeeper",            # its constructor raises
     "goalie",                                       # unknown name
     "keeper_fixtures:",                             # malformed
 ])
@@ -250,3 +251,63 @@ def test_load_keeper_errors_name_the_spec(spec, monkeypatch):
 def test_load_keeper_rejects_a_non_string():
     with pytest.raises(TypeError, match="keeper spec must be a str"):
         load_keeper(Agent2DKeeper)
+
+
+# --- against the game (hfo_sim.game.HFOGame) --------------------------------------------------------------
+
+FAR_TRIO = [[5.0, 25.0], [5.0, -25.0], [2.0, 0.0]]
+
+
+def play_shot(keeper, ball, target, keeper_pos, speed=3.0):
+    """Shoot from ``ball`` toward ``target`` at ``speed`` with idle attackers far away; return the status."""
+    from hfo_sim.game import HFOGame
+
+    game = HFOGame(offense=3, keeper=keeper)
+    dx, dy = target[0] - ball[0], target[1] - ball[1]
+    d = math.hypot(dx, dy)
+    game.set_scene(ball, (speed * dx / d, speed * dy / d), FAR_TRIO, keeper_pos)
+    for _ in range(60):
+        if game.done:
+            break
+        game.simulate_cycle(None)
+    return game.status.name
+
+
+@pytest.mark.parametrize("ball,target", [((32.5, 0.0), (52.5, 5.6)), ((34.0, -8.0), (52.5, 5.6)),
+                                         ((36.0, 10.0), (52.5, -5.6))])
+def test_agent2d_saves_a_shot_from_distance_that_beats_the_static_keeper(ball, target):
+    keeper_pos = (49.8, 0.0)
+    assert play_shot(Agent2DKeeper(), ball, target, keeper_pos) == "CAPTURED_BY_DEFENSE"
+    assert play_shot(StaticKeeper(), ball, target, keeper_pos) == "GOAL"
+
+
+def test_static_and_line_keepers_concede_at_least_as_many_goals_as_agent2d_against_shooters():
+    from hfo_sim.constants import Action, Status
+    from hfo_sim.game import HFOGame
+
+    goals = {}
+    captured = {}
+    for keeper in (Agent2DKeeper(), LineKeeper(), StaticKeeper()):
+        game = HFOGame(offense=3, keeper=keeper, seed=0)
+        statuses = []
+        for trial in range(30):
+            game.reset(1000 + trial)
+            while not game.done:
+                game.step([int(Action.SHOOT)] * len(game.deciders()))
+            statuses.append(game.status)
+        goals[keeper.name] = statuses.count(Status.GOAL)
+        captured[keeper.name] = statuses.count(Status.CAPTURED_BY_DEFENSE)
+    assert goals["static"] >= goals["agent2d"] and goals["line"] >= goals["agent2d"], goals
+    # the static keeper never catches (a ball can still stop at its feet: a 2-cycle hold captures it)
+    assert captured["agent2d"] >= 10 and captured["agent2d"] > captured["static"], captured
+
+
+def test_benchmark_act_reports_every_measure():
+    from scripted_keeper.agent2d import benchmark_act
+
+    out = benchmark_act(n_calls=20, game_trials=2)
+    for key in ("agent2d_act_position_us", "agent2d_act_free_ball_us", "agent2d_act_shot_us",
+                "agent2d_act_danger_us", "agent2d_act_us", "agent2d_act_game_us", "line_act_game_us",
+                "static_act_game_us"):
+        assert out[key] > 0.0 and math.isfinite(out[key]), key
+    assert out["game_views"] >= 2

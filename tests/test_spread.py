@@ -228,12 +228,11 @@ def test_pettingzoo_statuses_rewards_and_observation_copies():
 
 
 def test_benchmark_learner_loop_runs_the_protocol_shape():
-    """The benchmark's independent-learners loop (hfo_sim.benchmarks.grid) on a short protocol."""
+    """The benchmark's protocol run (the runner with Multi-IQL, hfo_sim.benchmarks.grid) on a short protocol."""
     from hfo_sim.benchmarks.grid import spread_run
 
     out = spread_run(episodes=300, eval_every=100, eval_episodes=10, seed=1)
     assert 300 <= out["spread_train_steps"] <= 300 * 20
-    assert 3 * 10 <= out["spread_eval_steps"] <= 3 * 10 * 20
     assert -1.0 <= out["spread_ars_first"] <= 1.0 and -1.0 <= out["spread_ars_last"] <= 1.0
     assert out == {**spread_run(episodes=300, eval_every=100, eval_episodes=10, seed=1),
                    "spread_run_s": out["spread_run_s"]}          # same seed, same learning

@@ -18,8 +18,8 @@ Measured (wall-clock seconds via ``time.perf_counter`` on the calling process, o
   single runs without advising: Spread 1,000 runs x 12 configurations, Predator-Prey
   100 x 12 (core-hours; divide by the cores used).
 
-The learner loop here is a minimal independent-learners (Multi-IQL) loop, written for
-the benchmark only (the project's runner is ``hfo_sim.experiment.runner``).
+The runs are the project's runner (``hfo_sim.experiment.runner.Run``) with Multi-IQL,
+so they time exactly what ``python -m hfo_sim.train --method multi-iql`` does.
 """
 
 from __future__ import annotations
@@ -28,13 +28,10 @@ import time
 
 import numpy as np
 
-from ..grid.predator_prey import REPRESENTATION as PP_REPRESENTATION
 from ..grid.predator_prey import PredatorPreyCore
-from ..grid.spread import REPRESENTATION as SPREAD_REPRESENTATION
 from ..grid.spread import SpreadCore
 
 SPREAD_RUNS, PP_RUNS, CONFIGS = 1000, 100, 12
-GAMMA = 0.9
 
 
 def core_steps_per_s(core, n_steps: int, seed: int = 0, observe: bool = True) -> float:
@@ -56,89 +53,38 @@ def core_steps_per_s(core, n_steps: int, seed: int = 0, observe: bool = True) ->
     return n_steps / (time.perf_counter() - t0)
 
 
-def _team(learner_cls, n_agents: int, n_actions: int, rep, seed: int):
-    rngs = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n_agents)]
-    return [learner_cls(n_actions, rep, alpha=0.1, gamma=GAMMA, lam=0.9, epsilon=0.1, rng=r) for r in rngs]
+def _protocol_run(domain: str, episodes: int, eval_every: int, eval_episodes: int, seed: int):
+    """One Multi-IQL run of the project's runner (no advising); returns (seconds, meta, arrays)."""
+    from ..experiment.config import PROTOCOLS, RunConfig
+    from ..experiment.runner import Run
 
-
-def train_episode(core, rep, agents) -> int:
-    """One training episode of independent learners; returns its steps."""
-    n = len(agents)
-    idx = range(n)
-    obs, encode = core.observation, rep.encode
-    for ag in agents:
-        ag.begin_episode()
-    core.reset()
-    s = [encode(obs(i)) for i in idx]
-    a = [agents[i].act(s[i]) for i in idx]
-    while True:
-        r, done, _ = core.step(a)
-        if done:
-            for i in idx:
-                agents[i].update_terminal(s[i], a[i], r)
-            return core.episode_cycles
-        s2 = [encode(obs(i)) for i in idx]
-        a2 = [agents[i].act(s2[i]) for i in idx]
-        for i in idx:
-            agents[i].update(s[i], a[i], r, s2[i], a2[i])
-        s, a = s2, a2
-
-
-def eval_episode(core, rep, agents, seed: int) -> float:
-    """One greedy episode from ``seed``; returns the mean over steps of gamma**t r_t."""
-    idx = range(len(agents))
-    obs, encode = core.observation, rep.encode
-    core.reset(seed)
-    disc, g, steps = 0.0, 1.0, 0
-    while not core.done:
-        r, _, _ = core.step([agents[i].act(encode(obs(i)), explore=False) for i in idx])
-        disc += g * r
-        g *= GAMMA
-        steps += 1
-    return disc / steps
+    proto = PROTOCOLS[domain]
+    cfg = RunConfig(domain=domain, method="multi-iql", episodes=episodes, eval_every=eval_every,
+                    eval_episodes=eval_episodes, learner=proto["learner"], v_a=proto["v_a"], v_b=proto["v_b"])
+    run = Run(cfg, 0, seed)
+    t0 = time.perf_counter()
+    meta, arrays = run.execute()
+    return time.perf_counter() - t0, meta, arrays
 
 
 def spread_run(episodes: int = 50_000, eval_every: int = 100, eval_episodes: int = 100, seed: int = 0) -> dict:
-    """The Spread protocol with two SARSA(lambda) learners; returns timing and the ARS curve."""
-    from learners import SarsaLambda, make_representation
-
-    rep = make_representation(SPREAD_REPRESENTATION)
-    agents = _team(SarsaLambda, 2, 5, rep, seed)
-    train, evaluation = SpreadCore(seed=seed), SpreadCore(seed=seed + 1)
-    eval_seeds = np.random.SeedSequence(seed + 2).generate_state(eval_episodes).tolist()
-    ars = []
-    train_steps = eval_steps = 0
-    t0 = time.perf_counter()
-    for ep in range(1, episodes + 1):
-        train_steps += train_episode(train, rep, agents)
-        if ep % eval_every == 0:
-            total = 0.0
-            for s in eval_seeds:
-                total += eval_episode(evaluation, rep, agents, s)
-                eval_steps += evaluation.episode_cycles
-            ars.append(total / eval_episodes)
-    dt = time.perf_counter() - t0
-    return {"spread_run_s": dt, "spread_train_steps": train_steps, "spread_eval_steps": eval_steps,
-            "spread_ars_first": ars[0] if ars else float("nan"), "spread_ars_last": ars[-1] if ars else float("nan"),
+    """The Spread protocol with two SARSA(lambda) learners (the runner, Multi-IQL); timing and the ARS curve."""
+    dt, _, arrays = _protocol_run("spread", episodes, eval_every, eval_episodes, seed)
+    ars = arrays["metric_ars"]
+    train_steps = int(arrays["train_cycles"].sum())
+    return {"spread_run_s": dt, "spread_train_steps": train_steps,
+            "spread_ars_first": float(ars[0]) if len(ars) else float("nan"),
+            "spread_ars_last": float(ars[-1]) if len(ars) else float("nan"),
             "spread_auc": float(np.trapezoid(ars)) if len(ars) > 1 else float("nan")}
 
 
 def pp_run(episodes: int = 10_000, seed: int = 0) -> dict:
-    """Predator-Prey training with four Q(lambda) learners; returns timing and steps to capture."""
-    from learners import QLambda, make_representation
-
-    rep = make_representation(PP_REPRESENTATION, n_dims=PredatorPreyCore.obs_dim)
-    agents = _team(QLambda, 4, 5, rep, seed)
-    core = PredatorPreyCore(seed=seed)
-    lengths = []
-    t0 = time.perf_counter()
-    for _ in range(episodes):
-        lengths.append(train_episode(core, rep, agents))
-    dt = time.perf_counter() - t0
-    blocks = [float(np.mean(lengths[i:i + 100])) for i in range(0, len(lengths), 100)]
-    return {"pp_episodes": episodes, "pp_time_s": dt, "pp_steps": int(sum(lengths)),
-            "pp_tg_first_block": blocks[0], "pp_tg_last_block": blocks[-1],
-            "pp_steps_per_s_with_learners": sum(lengths) / dt}
+    """Predator-Prey training with four Q(lambda) learners (the runner, Multi-IQL); timing and steps to capture."""
+    dt, _, arrays = _protocol_run("predator-prey", episodes, min(100, episodes), 0, seed)
+    lengths = arrays["train_cycles"]
+    return {"pp_episodes": episodes, "pp_time_s": dt, "pp_steps": int(lengths.sum()),
+            "pp_tg_first_block": float(lengths[:100].mean()), "pp_tg_last_block": float(lengths[-100:].mean()),
+            "pp_steps_per_s_with_learners": float(lengths.sum()) / dt}
 
 
 def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_episodes: int = 20,
@@ -160,7 +106,6 @@ def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_epis
     out.update(sp)
     out["spread_run_full_s"] = sp["spread_run_s"] * scale
     out["spread_target_s"] = 10.0
-    out["spread_steps_per_s_with_learners"] = (sp["spread_train_steps"] + sp["spread_eval_steps"]) / sp["spread_run_s"]
 
     pr = pp_run(pp_episodes, seed=seed)
     out.update(pr)
