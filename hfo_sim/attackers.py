@@ -13,10 +13,10 @@ MOVE (off the ball)
     and finds the first cycle t at which it can be within 0.885 m of it (kickable
     distance minus 0.2) running at 1.0 m/cycle. The fastest attacker(s) and any
     attacker with t <= 3 run to that predicted point. Everyone else takes a
-    formation slot: two wide slots 8 m ahead of the ball at y = ball_y/2 +- 9 and
-    one in front of the goal mouth (x = ball_x + 14 up to 48, |y| <= 5); slots
-    closer than 6 m to the ball are pushed away sideways; attackers take the nearest
-    free slot in index order, so they never bunch.
+    formation slot (:func:`formation_slots`): two wide slots 8 m ahead of the ball
+    at y = ball_y/2 +- 9 and one in front of the goal mouth; slots closer than 6 m
+    to the ball or to each other are pushed apart sideways; attackers take the
+    nearest free slot in index order, so they never bunch.
 SHOOT
     Targets on the goal line from post to post, inset by ``min(1.5, 0.6 + 0.042 d)``
     (d: ball to goal centre); for each the ball's path at the speed the kick can
@@ -83,6 +83,7 @@ _GX = PITCH_HALF_LENGTH
 _GW = GOAL_HALF_WIDTH
 _HW = PITCH_HALF_WIDTH
 _D = BALL_DECAY
+_INV_1MD = 1.0 / (1.0 - BALL_DECAY)
 _BP = BALL_RADIUS + PLAYER_RADIUS
 _MOVE = Action.MOVE
 _SHOOT = Action.SHOOT
@@ -93,50 +94,149 @@ _PASS_NEAR = Action.PASS_NEAR
 def intercept(bx: float, by: float, bvx: float, bvy: float, px: float, py: float) -> tuple[int, float, float]:
     """(t, x, y): first cycle t at which a player at (px, py) can be near the predicted ball, and the ball's point then.
 
-    The ball (velocity = next cycle's displacement) decays by 0.94 per cycle; the
-    player runs at INTERCEPT_RUN_SPEED and needs to come within INTERCEPT_REACH.
-    Beyond INTERCEPT_HORIZON: (horizon + 1, ball's point at the horizon).
+    The ball (velocity = next cycle's displacement) decays by 0.94 per cycle, so after
+    t cycles it is at ``b + v (1 - 0.94**t) / 0.06``; the player runs at
+    INTERCEPT_RUN_SPEED and needs to come within INTERCEPT_REACH. The search starts
+    at the lower bound ``(|b - p| - reach) / (1 + |v|)`` (the ball moves at most |v|
+    per cycle). Beyond INTERCEPT_HORIZON: (horizon + 1, the ball's point at the horizon).
     """
     r = INTERCEPT_REACH
     dx = bx - px
     dy = by - py
-    if dx * dx + dy * dy <= r * r:
+    d2 = dx * dx + dy * dy
+    if d2 <= r * r:
         return 0, bx, by
-    for t in range(1, INTERCEPT_HORIZON + 1):
-        bx += bvx
-        by += bvy
-        bvx *= _D
-        bvy *= _D
-        r += INTERCEPT_RUN_SPEED
-        dx = bx - px
-        dy = by - py
-        if dx * dx + dy * dy <= r * r:
-            return t, bx, by
-    return INTERCEPT_HORIZON + 1, bx, by
+    d = math.sqrt(d2)
+    t = intercept_lower_bound(d, (dx * bvx + dy * bvy) / d)
+    dp = _D ** t
+    while t <= INTERCEPT_HORIZON:
+        g = (1.0 - dp) * _INV_1MD
+        x = bx + bvx * g
+        y = by + bvy * g
+        rr = r + INTERCEPT_RUN_SPEED * t
+        dx = x - px
+        dy = y - py
+        if dx * dx + dy * dy <= rr * rr:
+            return t, x, y
+        t += 1
+        dp *= _D
+    g = (1.0 - _D ** INTERCEPT_HORIZON) * _INV_1MD
+    return INTERCEPT_HORIZON + 1, bx + bvx * g, by + bvy * g
+
+
+def intercept_lower_bound(dist: float, away: float) -> int:
+    """A cycle count (1..horizon + 1) no larger than :func:`intercept`'s t.
+
+    dist: player to ball (m); away: the ball's velocity component along the player->ball
+    direction (m/cycle, negative when it comes toward the player). Projecting on that
+    direction, ``|b_t - p| >= dist + away * G(t)`` with ``G(t) = (1 - 0.94**t) / 0.06``,
+    so reaching the ball needs ``t >= gap + away * G(t)``, gap = dist - reach. Moving away,
+    G is increasing, so iterating ``t <- gap + away * G(t)`` from ``t = gap`` stays below the
+    answer; coming closer, ``G(t) <= min(t, 1/0.06)`` gives ``gap / (1 - away)`` and ``gap + away / 0.06``.
+    """
+    gap = dist - INTERCEPT_REACH
+    if gap <= 0.0:
+        return 1
+    if away >= 0.0:
+        t = gap / INTERCEPT_RUN_SPEED
+        for _ in range(3):
+            t = (gap + away * (1.0 - _D ** t) * _INV_1MD) / INTERCEPT_RUN_SPEED
+    else:
+        a = gap / (INTERCEPT_RUN_SPEED - away)
+        b = (gap + away * _INV_1MD) / INTERCEPT_RUN_SPEED
+        t = a if a > b else b
+    t = int(t - 1e-9)
+    if t > INTERCEPT_HORIZON + 1:
+        return INTERCEPT_HORIZON + 1      # intercept reports the horizon + 1 for every later t
+    return t if t > 1 else 1
+
+
+def intercept_all(bx: float, by: float, bvx: float, bvy: float, px: list, py: list, n: int) -> list:
+    """:func:`intercept` of players 0..n-1."""
+    return [intercept(bx, by, bvx, bvy, px[i], py[i]) for i in range(n)]
+
+
+def _clear(sx: float, sy: float, others: list, r2: float) -> bool:
+    for ox, oy in others:
+        dx = sx - ox
+        dy = sy - oy
+        if dx * dx + dy * dy < r2:
+            return False
+    return True
+
+
+def _place_clear(sx: float, sy: float, others: list, r: float) -> tuple[float, float]:
+    """(sx, y) with y the nearest to sy (0.25 m steps, |y| <= FORMATION_MAX_Y) at least r from every point of others."""
+    r2 = r * r
+    if _clear(sx, sy, others, r2):
+        return sx, sy
+    for k in range(1, 4 * int(2 * FORMATION_MAX_Y) + 2):
+        for y in (sy + 0.25 * k, sy - 0.25 * k):
+            if -FORMATION_MAX_Y <= y <= FORMATION_MAX_Y and _clear(sx, y, others, r2):
+                return sx, y
+    return sx, sy
+
+
+FORMATION_GRID = 0.5                          # m: the formation follows the ball on this grid (cached)
+_slot_cache: dict = {}
+
+
+def formation_for(bx: float, by: float) -> list[tuple[float, float]]:
+    """A fresh list of the formation slots of the ball's 0.5 m grid point (memoised; a pure function of it)."""
+    key = (round(bx / FORMATION_GRID), round(by / FORMATION_GRID))
+    slots = _slot_cache.get(key)
+    if slots is None:
+        if len(_slot_cache) > 100_000:
+            _slot_cache.clear()
+        slots = formation_slots(key[0] * FORMATION_GRID, key[1] * FORMATION_GRID)
+        _slot_cache[key] = slots
+    return list(slots)
 
 
 def formation_slots(bx: float, by: float) -> list[tuple[float, float]]:
-    """Three formation points (m) for off-ball attackers given the ball: two wide, one at the goal mouth."""
+    """Three formation points (m) for off-ball attackers given the ball: two wide, one at the goal mouth.
+
+    Wide: ``(clip(bx + 8, 12, 46), clip(by/2 +- 9, -20, 20))``; mouth:
+    ``(min(bx + 14, 48), clip(by/2, -5, 5))``. A slot nearer than 6 m to the ball or to an
+    earlier slot is moved sideways (along y) to the nearest place 6 m clear of them.
+    """
     bx = min(max(bx, 0.0), _GX)
     by = min(max(by, -_HW), _HW)
     fx = min(max(bx + FORMATION_AHEAD, FORMATION_MIN_X), FORMATION_MAX_X)
-    slots = [
+    cands = (
         (fx, min(max(0.5 * by + FORMATION_WIDE, -FORMATION_MAX_Y), FORMATION_MAX_Y)),
         (fx, min(max(0.5 * by - FORMATION_WIDE, -FORMATION_MAX_Y), FORMATION_MAX_Y)),
-        (min(bx + FORMATION_MOUTH_AHEAD, FORMATION_MOUTH_X), min(max(-0.25 * by, -FORMATION_MOUTH_Y), FORMATION_MOUTH_Y)),
-    ]
-    out = []
-    for sx, sy in slots:
-        dx = sx - bx
-        dy = sy - by
-        if dx * dx + dy * dy < FORMATION_BALL_CLEAR * FORMATION_BALL_CLEAR:
-            side = 1.0 if sy >= by else -1.0
-            need = math.sqrt(max(FORMATION_BALL_CLEAR * FORMATION_BALL_CLEAR - dx * dx, 0.0))
-            sy = by + side * need
-            if sy > FORMATION_MAX_Y or sy < -FORMATION_MAX_Y:
-                sy = by - side * need
-        out.append((sx, sy))
-    return out
+        (min(bx + FORMATION_MOUTH_AHEAD, FORMATION_MOUTH_X), min(max(0.5 * by, -FORMATION_MOUTH_Y), FORMATION_MOUTH_Y)),
+    )
+    others = [(bx, by)]
+    for sx, sy in cands:
+        others.append(_place_clear(sx, sy, others, FORMATION_BALL_CLEAR))
+    return others[1:]
+
+
+def _chasers(bx: float, by: float, bvx: float, bvy: float, px: list, py: list, n: int):
+    """(intercepts, chaser flags): attacker i chases when its intercept t is the best or <= INTERCEPT_CLOSE.
+
+    Exact intercepts are computed in order of their lower bounds and only while a bound
+    could still make a chaser; the others (entries None) cannot be chasers.
+    """
+    lbs = []
+    for i in range(n):
+        dx = bx - px[i]
+        dy = by - py[i]
+        d = math.sqrt(dx * dx + dy * dy)
+        lbs.append((0 if d <= INTERCEPT_REACH else intercept_lower_bound(d, (dx * bvx + dy * bvy) / d), i))
+    lbs.sort()
+    ts = [None] * n
+    best = INTERCEPT_HORIZON + 2
+    for lb, i in lbs:
+        if lb > best and lb > INTERCEPT_CLOSE:
+            break
+        t = intercept(bx, by, bvx, bvy, px[i], py[i])
+        ts[i] = t
+        if t[0] < best:
+            best = t[0]
+    return ts, [t is not None and (t[0] <= best or t[0] <= INTERCEPT_CLOSE) for t in ts]
 
 
 def plan(game, cmds: list) -> None:
@@ -154,10 +254,7 @@ def plan(game, cmds: list) -> None:
             break
     chasers = None
     if not team_has:
-        bx, by, bvx, bvy = game.bx, game.by, game.bvx, game.bvy
-        ts = [intercept(bx, by, bvx, bvy, px[i], py[i]) for i in range(n)]
-        best = min(t[0] for t in ts)
-        chasers = [t[0] <= best or t[0] <= INTERCEPT_CLOSE for t in ts]
+        ts, chasers = _chasers(game.bx, game.by, game.bvx, game.bvy, px, py, n)
     free = None
     for i in range(n):
         if waste[i]:
@@ -180,7 +277,7 @@ def plan(game, cmds: list) -> None:
             cmds[i] = None         # holds the ball, waiting for its decision
             continue
         if free is None:
-            free = formation_slots(game.bx, game.by)
+            free = formation_for(game.bx, game.by)
         bi = 0
         bd = math.inf
         for k, (sx, sy) in enumerate(free):
@@ -237,7 +334,9 @@ def shoot_command(game, i: int, kicks_done: int):
             g = math.hypot(kx - x, ky - y) - CATCHABLE_AREA - INTERCEPT_RUN_SPEED * t
             if g < m:
                 m = g
-        if trav < D:
+                if m <= best_m:
+                    break        # already no better than the best course
+        if trav < D and m > best_m:
             m -= 100.0           # the ball stops short of the line
         if m > best_m:
             best_m = m

@@ -29,7 +29,13 @@ Choices where the reference platform is silent or differs (documented here):
 - Commands are applied in index order, the keeper's last; kicks of several
   players in one cycle add up (as in the rcssserver), then the ball speed is capped.
 - ``kicks`` holds ``(kicker, action, dvx, dvy)``: the velocity change (m/cycle)
-  each kick of the last cycle gave the ball.
+  each kick of the last cycle gave the ball (action: the attacker's current
+  macro-action, MOVE for raw ``simulate_cycle`` kicks; None for the keeper).
+- After the pymunk sub-steps, speeds are capped again (ball 3.0, players 1.05;
+  a ball squeezed between bodies can leave a contact faster; ``speed_clips``
+  counts it), and a ball left more than 1 cm inside a player is moved out along
+  the centre line to touching (discrete contacts leave some overlap; the
+  rcssserver also moves colliding bodies apart; ``overlap_fixes`` counts it).
 - Noise (``deterministic=False``): per cycle, uniform per axis, of half-width
   0.05*|v| on the ball velocity, 0.1*|v| on each player's velocity and
   0.1*|dv| on each kick's velocity change (rcssserver's ball_rand, player_rand,
@@ -47,23 +53,28 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from pymunk._chipmunk import lib as _cp
 
 from hfo_sim import attackers as _att
 from hfo_sim.constants import (
     BALL_DECAY, BALL_RADIUS, BALL_RAND, BALL_SPEED_MAX, CAPTURE_HOLD_CYCLES, CATCH_BAN_CYCLES,
     CATCHABLE_AREA, FIELD_X_MIN, GOAL_HALF_WIDTH, KICK_RAND, KICKABLE_DISTANCE,
     OFFENSE_ON_BALL_GAP, PENALTY_AREA_HALF_WIDTH, PENALTY_AREA_X, PITCH_HALF_LENGTH,
-    PITCH_HALF_WIDTH, PLAYER_DECAY, PLAYER_RADIUS, PLAYER_RAND, RESET_BALL_X, RESET_BALL_Y,
+    PITCH_HALF_WIDTH, PLAYER_DECAY, PLAYER_RADIUS, PLAYER_SPEED_MAX, PLAYER_RAND, RESET_BALL_X, RESET_BALL_Y,
     RESET_CLAMP_X, RESET_CLAMP_Y, RESET_OFFSETS, RESET_SCALE, REWARD, Action, Status,
 )
 from hfo_sim.features import hfo_features
 from hfo_sim.physics import Field, dash_velocity, kick_effectiveness, kick_velocity_change, substeps_for
-from scripted_keeper.base import Catch, Kick, KeeperError, KeeperView, Move, check_command, keeper_name
+from scripted_keeper.base import Kick, KeeperError, KeeperView, Move, check_command, keeper_name
 
 __all__ = ["HFOGame", "KeeperError"]
 
 _KICK2 = KICKABLE_DISTANCE * KICKABLE_DISTANCE
 _CATCH2 = CATCHABLE_AREA * CATCHABLE_AREA
+_BSPEED2 = BALL_SPEED_MAX * BALL_SPEED_MAX
+_TOUCH = BALL_RADIUS + PLAYER_RADIUS              # ball centre to player centre when touching
+_TOUCH2 = (_TOUCH - 0.01) ** 2                    # deeper than 1 cm counts as overlapping
+_PSPEED2 = PLAYER_SPEED_MAX * PLAYER_SPEED_MAX
 _GX = PITCH_HALF_LENGTH
 _GW = GOAL_HALF_WIDTH
 _HW = PITCH_HALF_WIDTH
@@ -138,7 +149,6 @@ class HFOGame:
         self.hx = [1.0] * m
         self.hy = [0.0] * m
         self.kick_ok = [False] * m
-        self._ps = [0.0] * m
         self.bx = self.by = self.bvx = self.bvy = 0.0
         self.field: Field | None = None
         self.done = True
@@ -146,6 +156,8 @@ class HFOGame:
         self.reward = 0.0
         self.episode_cycles = 0
         self.last_substeps = 0
+        self.speed_clips = 0       # cycles in which a collision pushed the ball past 3.0 (then capped)
+        self.overlap_fixes = 0     # times a ball left inside a player was moved out to touching
         self._untouched = 0
         self._hold = 0
         self._last_catch_try = -10 ** 9
@@ -225,6 +237,7 @@ class HFOGame:
 
         ball_pos, ball_vel: (2,); attackers_pos, attackers_vel: (n, 2); keeper_pos, keeper_vel: (2,).
         Velocities in m/cycle (the next cycle's motion). The keeper is reset with a spawned Generator.
+        Headings: attackers face +x, the keeper -x. A ball placed inside a player is moved out to touching.
         """
         n = self.n_agents
 
@@ -376,12 +389,39 @@ class HFOGame:
 
     # --------------------------------------------------------------- physics
     def _update_kickable(self) -> None:
-        bx = self.bx
-        by = self.by
+        """Refresh kick_ok. A ball left overlapping a player is first moved out along the centre line
+        to touching, as the rcssserver does (at most 3 passes, for a ball squeezed between players)."""
         px = self.px
         py = self.py
         ko = self.kick_ok
-        for j in range(self.n_agents + 1):
+        m = self.n_agents + 1
+        for _ in range(3):
+            bx = self.bx
+            by = self.by
+            moved = False
+            for j in range(m):
+                dx = bx - px[j]
+                dy = by - py[j]
+                d2 = dx * dx + dy * dy
+                if d2 < _TOUCH2:
+                    d = math.sqrt(d2)
+                    if d > 1e-9:
+                        k = _TOUCH / d
+                        bx = px[j] + dx * k
+                        by = py[j] + dy * k
+                    else:                          # dead centre: out in front of the player
+                        bx = px[j] + _TOUCH * self.hx[j]
+                        by = py[j] + _TOUCH * self.hy[j]
+                    moved = True
+            if not moved:
+                break
+            self.bx = bx
+            self.by = by
+            _cp.cpBodySetPosition(self.field.cp_ball, (bx, by))
+            self.overlap_fixes += 1
+        bx = self.bx
+        by = self.by
+        for j in range(m):
             dx = px[j] - bx
             dy = py[j] - by
             ko[j] = dx * dx + dy * dy <= _KICK2
@@ -477,7 +517,7 @@ class HFOGame:
                 dbx += ax
                 dby += ay
                 kicks.append((-1, None, ax, ay))
-        else:  # Catch
+        else:  # Catch (check_command allows nothing else)
             if self._catch_allowed():
                 self._caught = True
             self._last_catch_try = self.episode_cycles
@@ -493,43 +533,65 @@ class HFOGame:
             bs = BALL_SPEED_MAX
         if noisy:
             bvx, bvy = self._motion_noise(bvx, bvy, bs)
-        # motion
+        # motion: straight to chipmunk through pymunk's cffi library (no per-call wrapper work)
         f = self.field
-        ps = self._ps
-        bodies = f.bodies
+        cpb = f.cp_bodies
+        setv = _cp.cpBodySetVelocity
         for j in range(n + 1):
             if noisy:
                 vx[j], vy[j] = self._motion_noise(vx[j], vy[j], math.hypot(vx[j], vy[j]), PLAYER_RAND)
-            ps[j] = math.hypot(vx[j], vy[j])
-            bodies[j].velocity = (vx[j], vy[j])
-        ball = f.ball
-        ball.velocity = (bvx, bvy)
-        nsub = substeps_for(self.bx, self.by, bs, px, py, ps)
+            setv(cpb[j], (vx[j], vy[j]))
+        setv(f.cp_ball, (bvx, bvy))
+        nsub = substeps_for(self.bx, self.by, bvx, bvy, px, py, vx, vy)
         self.last_substeps = nsub
-        space = f.space
+        step = f.cp_step
+        cps = f.cp_space
         if nsub == 1:
-            space.step(1.0)
+            step(cps, 1.0)
         else:
             dt = 1.0 / nsub
             for _ in range(nsub):
-                space.step(dt)
+                step(cps, dt)
+        getp = _cp.cpBodyGetPosition
+        getv = _cp.cpBodyGetVelocity
+        hx = self.hx
+        hy = self.hy
         for j in range(n + 1):
-            b = bodies[j]
-            x, y = b.position
+            b = cpb[j]
+            p = getp(b)
+            x = p.x
+            y = p.y
             dx = x - px[j]
             dy = y - py[j]
             d2 = dx * dx + dy * dy
             if d2 > 1e-4:
                 d = math.sqrt(d2)
-                self.hx[j] = dx / d
-                self.hy[j] = dy / d
+                hx[j] = dx / d
+                hy[j] = dy / d
             px[j] = x
             py[j] = y
-            u, w = b.velocity
+            v = getv(b)
+            u = v.x
+            w = v.y
+            sp = u * u + w * w
+            if sp > _PSPEED2:                  # collisions may not push a player past its top speed
+                k = PLAYER_SPEED_MAX / math.sqrt(sp)
+                u *= k
+                w *= k
             vx[j] = u * PLAYER_DECAY
             vy[j] = w * PLAYER_DECAY
-        self.bx, self.by = ball.position
-        u, w = ball.velocity
+        p = getp(f.cp_ball)
+        self.bx = p.x
+        self.by = p.y
+        v = getv(f.cp_ball)
+        u = v.x
+        w = v.y
+        sp = u * u + w * w
+        if sp > _BSPEED2:                      # nor the ball past 3.0 (a ball squeezed between bodies)
+            self.speed_clips += 1
+            k = BALL_SPEED_MAX / math.sqrt(sp)
+            u *= k
+            w *= k
         self.bvx = u * BALL_DECAY
         self.bvy = w * BALL_DECAY
         self.episode_cycles += 1

@@ -18,11 +18,16 @@ player's body direction and the ball (``dir_diff``); we use the player's
 **heading = the direction of its last movement** (displacement of more than
 1 cm in a cycle; attackers start facing the goal, the keeper facing the field).
 
-Sub-steps are chosen per cycle, deterministically, from the bodies' speeds:
-for every pair that could touch during the cycle (gap smaller than the sum of
-their speeds) the relative displacement per sub-step is at most 0.1 m (ball v
-post/net), 0.25 m (ball v player) or 0.3 m (player v player / net); pairs that
-cannot touch impose nothing, so open play needs a single sub-step.
+Sub-steps are chosen per cycle, deterministically, from the bodies' motions
+(:func:`substeps_for`): for every pair whose straight-line motions come within
+touching distance during the cycle, the relative displacement per sub-step is
+at most 0.1 m (ball v post/net), 0.25 m (ball v player) or 0.3 m (player v
+player / net); pairs that cannot touch impose nothing, so open play needs a
+single sub-step. A 3.0 m/cycle ball at a post therefore moves 0.1 m per
+sub-step, less than the 0.145 m radius sum: it cannot pass through.
+
+:class:`Field` exposes chipmunk handles (``cp_space``, ``cp_ball``, ``cp_bodies``,
+``cp_step``) so the game's hot loop calls pymunk's cffi library directly.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from __future__ import annotations
 import math
 
 import pymunk
+from pymunk._chipmunk import lib
 
 from hfo_sim.constants import (
     BALL_ACCEL_MAX, BALL_MASS, BALL_RADIUS, COLLISION_SLOP, ELASTICITY_BALL, ELASTICITY_NET,
@@ -130,44 +136,87 @@ def dash_velocity(px: float, py: float, vx: float, vy: float, tx: float, ty: flo
     return nvx, nvy
 
 
-def substeps_for(bx: float, by: float, bs: float, px: list, py: list, ps: list) -> int:
+def _min_gap2(rx: float, ry: float, dx: float, dy: float) -> float:
+    """Smallest squared length of r + s d over s in [0, 1] (closest approach of two straight motions)."""
+    dd = dx * dx + dy * dy
+    if dd > 0.0:
+        s = -(rx * dx + ry * dy) / dd
+        if s > 0.0:
+            if s > 1.0:
+                s = 1.0
+            rx += s * dx
+            ry += s * dy
+    return rx * rx + ry * ry
+
+
+def _goal_box_hit(x: float, y: float, dx: float, dy: float, margin: float) -> bool:
+    """Whether the straight motion (x, y) -> (x + dx, y + dy) comes within ``margin`` of the goal structure's box."""
+    lo_x = x if dx >= 0.0 else x + dx
+    hi_x = x + dx if dx >= 0.0 else x
+    lo_y = y if dy >= 0.0 else y + dy
+    hi_y = y + dy if dy >= 0.0 else y
+    return (hi_x > _GX - POST_RADIUS - margin and lo_x < _NET_X + margin
+            and hi_y > -_GW - POST_RADIUS - margin and lo_y < _GW + POST_RADIUS + margin)
+
+
+_CONTACT_MARGIN = 0.05    # m added to every radius sum: touching, or nearly, counts
+_RB2 = (_BP_RSUM + _CONTACT_MARGIN) ** 2
+_RP2 = (_PP_RSUM + _CONTACT_MARGIN) ** 2
+# quick per-axis rejections (players move at most PLAYER_SPEED_MAX; +0.1 for the speed cap slack)
+_REACH_BP = _BP_RSUM + _CONTACT_MARGIN + PLAYER_SPEED_MAX + 0.1
+_REACH_PP = _PP_RSUM + _CONTACT_MARGIN + 2.0 * PLAYER_SPEED_MAX + 0.2
+_PLAYER_GOAL_X = _GX - POST_RADIUS - PLAYER_RADIUS - _CONTACT_MARGIN - PLAYER_SPEED_MAX - 0.1
+
+
+def substeps_for(bx: float, by: float, bvx: float, bvy: float, px: list, py: list, vx: list, vy: list) -> int:
     """Number of pymunk sub-steps (1..MAX_SUBSTEPS) for one cycle.
 
-    bx, by, bs: ball position and speed (this cycle's velocity); px, py, ps: the
-    players' positions and speeds. See the module docstring for the rule.
+    bx, by, bvx, bvy: the ball's position and this cycle's velocity (m, m/cycle); px, py,
+    vx, vy: the players'. Absent contact every body moves in a straight line during the
+    cycle, so a pair can touch only if the closest approach of the two straight motions
+    is below its radius sum (+5 cm). Each such pair asks for enough sub-steps that its
+    relative displacement per sub-step stays under its limit (module docstring); the ball
+    or a player whose bounding path meets the goal structure's box (posts and net) asks
+    likewise. No contact possible: 1 sub-step.
     """
     n = 1
-    # ball v posts and net (the goal region), tightest limit
-    if bx + bs > _GX - 0.25 and by < _GW + bs + 0.25 and by > -_GW - bs - 0.25:
+    bs = math.hypot(bvx, bvy)
+    if _goal_box_hit(bx, by, bvx, bvy, BALL_RADIUS + _CONTACT_MARGIN):
         k = math.ceil(bs / SUBSTEP_DISP_BALL_POST)
         if k > n:
             n = k
+    rb2 = _RB2
+    rp2 = _RP2
     m = len(px)
+    reach_b = bs + _REACH_BP        # beyond this (per axis) the ball cannot touch any player this cycle
     for j in range(m):
         pxj = px[j]
         pyj = py[j]
-        psj = ps[j]
-        # ball v player j
-        reach = bs + psj + _BP_RSUM
-        dx = pxj - bx
-        dy = pyj - by
-        if dx * dx + dy * dy < reach * reach:
-            k = math.ceil((bs + psj) / SUBSTEP_DISP_BALL_PLAYER)
-            if k > n:
-                n = k
-        # player j v the goal structure
-        if pxj + psj > _GX - 0.4 and pyj < _GW + psj + 0.4 and pyj > -_GW - psj - 0.4:
-            k = math.ceil(psj / SUBSTEP_DISP_PLAYER_PLAYER)
+        vxj = vx[j]
+        vyj = vy[j]
+        rx = bx - pxj
+        ry = by - pyj
+        if -reach_b < rx < reach_b and -reach_b < ry < reach_b:
+            rvx = bvx - vxj
+            rvy = bvy - vyj
+            if _min_gap2(rx, ry, rvx, rvy) < rb2:
+                k = math.ceil(math.hypot(rvx, rvy) / SUBSTEP_DISP_BALL_PLAYER)
+                if k > n:
+                    n = k
+        if pxj > _PLAYER_GOAL_X and _goal_box_hit(pxj, pyj, vxj, vyj, PLAYER_RADIUS + _CONTACT_MARGIN):
+            k = math.ceil(math.hypot(vxj, vyj) / SUBSTEP_DISP_PLAYER_PLAYER)
             if k > n:
                 n = k
         for q in range(j + 1, m):
-            reach = psj + ps[q] + _PP_RSUM
-            dx = px[q] - pxj
-            dy = py[q] - pyj
-            if dx * dx + dy * dy < reach * reach:
-                k = math.ceil((psj + ps[q]) / SUBSTEP_DISP_PLAYER_PLAYER)
-                if k > n:
-                    n = k
+            rx = px[q] - pxj
+            ry = py[q] - pyj
+            if -_REACH_PP < rx < _REACH_PP and -_REACH_PP < ry < _REACH_PP:
+                rvx = vx[q] - vxj
+                rvy = vy[q] - vyj
+                if _min_gap2(rx, ry, rvx, rvy) < rp2:
+                    k = math.ceil(math.hypot(rvx, rvy) / SUBSTEP_DISP_PLAYER_PLAYER)
+                    if k > n:
+                        n = k
     return n if n < MAX_SUBSTEPS else MAX_SUBSTEPS
 
 
@@ -179,7 +228,8 @@ class Field:
     player-player 0.01 (pymunk multiplies the shapes' elasticities).
     """
 
-    __slots__ = ("space", "ball", "bodies", "post_shapes", "net_shapes")
+    __slots__ = ("space", "ball", "bodies", "post_shapes", "net_shapes", "cp_space", "cp_ball", "cp_bodies",
+                 "cp_step")
 
     def __init__(self, n_players: int):
         space = pymunk.Space()
@@ -215,3 +265,9 @@ class Field:
             space.add(b, s)
             self.bodies.append(b)
         self.space = space
+        # the hot loop calls chipmunk through pymunk's cffi library: Space.step only adds
+        # mass checks (our bodies all have mass) and deferred add/remove (none happen)
+        self.cp_space = space._space
+        self.cp_ball = self.ball._body
+        self.cp_bodies = [b._body for b in self.bodies]
+        self.cp_step = lib.cpSpaceStep
