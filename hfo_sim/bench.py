@@ -6,7 +6,8 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
   pymunk stepping of the same bodies with the same sub-steps (target >= 20,000 cycles/s);
 - ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
   PettingZoo environments;
-- ``keepers``: µs per act of the default keeper;
+- ``keepers``, ``keeper_harness``: µs per act of the default keeper; cycles/s of each shipped keeper
+  against the scripted attackers;
 - ``learners``: µs per agent decision (encode + act + update) (target < 20 µs for HFO);
 - ``advising``: µs per training decision of each strategy (3 tabular learners);
 - ``grid``: core steps/s and one protocol run of Spread (target < 10 s) and Predator-Prey (< 60 s),
@@ -55,6 +56,7 @@ SECTIONS = {
     "gym": ("hfo_sim.envs.gym_env", "benchmark", {}),
     "parallel": ("hfo_sim.envs.parallel_env", "benchmark", {}),
     "keepers": ("scripted_keeper.agent2d", "benchmark_act", {}),
+    "keeper_harness": ("scripted_keeper.evaluate", "bench_evaluate", {"episodes": 30}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("advising", "bench", {}),
     "grid": ("hfo_sim.benchmarks.grid", "bench_grid", {}),
