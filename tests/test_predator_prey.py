@@ -348,10 +348,11 @@ def test_pettingzoo_parallel_api_and_seed():
 def test_pettingzoo_capture_terminates_all_predators():
     env = pp.parallel_env(size=3)
     statuses = set()
+    rng = np.random.default_rng(0)                # seeded random actions: the test is deterministic
     for seed in range(40):
         obs, infos = env.reset(seed=seed)
         while env.agents:
-            acts = {a: env.action_space(a).sample() for a in env.agents}
+            acts = {a: int(rng.integers(5)) for a in env.agents}
             obs, rew, term, trunc, infos = env.step(acts)
         status = infos["predator_0"]["status"]
         statuses.add(status)

@@ -211,11 +211,12 @@ def test_pettingzoo_parallel_api_and_seed():
 def test_pettingzoo_statuses_rewards_and_observation_copies():
     env = sp.parallel_env()
     seen = set()
+    rng = np.random.default_rng(0)                # seeded random actions: the test is deterministic
     for seed in range(60):
         obs, _ = env.reset(seed=seed)
         first = obs["agent_0"]
         while env.agents:
-            obs, rew, term, trunc, infos = env.step({a: env.action_space(a).sample() for a in env.agents})
+            obs, rew, term, trunc, infos = env.step({a: int(rng.integers(5)) for a in env.agents})
             assert rew["agent_0"] == rew["agent_1"] in (-1.0, 0.0, 1.0)
         first[0] = 0.0                          # wrapper hands out copies, not core rows
         status = infos["agent_0"]["status"]
