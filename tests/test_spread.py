@@ -212,7 +212,9 @@ def test_pettingzoo_statuses_rewards_and_observation_copies():
     env = sp.parallel_env()
     seen = set()
     rng = np.random.default_rng(0)                # seeded random actions: the test is deterministic
-    for seed in range(60):
+    for seed in range(2000):                      # random walkers cover both landmarks rarely
+        if seen == {"COVERED", "OUT_OF_TIME"}:
+            break
         obs, _ = env.reset(seed=seed)
         first = obs["agent_0"]
         while env.agents:
