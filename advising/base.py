@@ -177,6 +177,13 @@ class EventLog:
         self._kind.append(kind)
         return len(self._kind) - 1
 
+    def describe(self, row: int) -> str:
+        """One line for a replay log: who shared what with whom, and the visit counts behind it."""
+        (_, _, pa, sh, _, ac, pn, pm, sn, sm) = (col[row] for col in self._ints)
+        what = "advice" if KIND_NAMES[self._kind[row]] == "advice" else f"Q-value {self._value[row]:.4g} of"
+        return (f"agent {sh} -> agent {pa}: {what} action {ac} "
+                f"(sharer n_visit {sn}, m_visit {sm}; partaker n_visit {pn}, m_visit {pm})")
+
     def mark_used(self, row: int) -> None:
         """Flag row ``row`` as used by its partaker."""
         self._used[row] = True

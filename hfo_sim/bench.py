@@ -60,7 +60,7 @@ SECTIONS = {
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("advising", "bench", {}),
     "grid": ("hfo_sim.benchmarks.grid", "bench_grid", {}),
-    "recording": ("hfo_sim.benchmarks.recording", "bench_recording", {}),
+    "recording": ("hfo_sim.benchmarks.recording", "bench_recording", {"cycles": 2000, "repeats": 1}),
     "report": ("hfo_sim.report", "bench_report", {"n_runs": 4, "n_points": 100}),
     "train": (__name__, "bench_train", {"episodes": 40}),
 }

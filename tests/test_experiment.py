@@ -156,3 +156,19 @@ def test_unwritable_out_is_exit_2(tmp_path, capsys):
     assert train.main(["--domain", "spread", "--out", str(blocker / "sub"), *TINY["spread"]]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not writable" in err[0]
+
+
+def test_record_all_logs_sharing_events_into_the_replay(tmp_path, monkeypatch):
+    from hfo_sim.replay import read_episodes, read_rows
+
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "rec"
+    assert _train("--domain", "spread", "--method", "psaf", "--runs", "1", "--out", str(out), "--no-report",
+                  "--record", "all", "--episodes", "60", "--eval-every", "30", "--eval-episodes", "2") == 0
+    (rrd,) = list((tmp_path / "recordings" / "rec").rglob("*.rrd"))
+    episodes = read_episodes(rrd)
+    assert len(episodes) == 60 + 2 * 2                   # training and evaluation episodes
+    (meta, arrays), = results.load_all(out)
+    shared = [t for r in read_rows(rrd, "/events") for t in r["TextLog:text"] if "-> agent" in t]
+    assert len(shared) == len(arrays["event_episode"]) > 0
+    assert [e["outcome"] for e in episodes if e["phase"] == "train"] == arrays["train_status"].tolist()

@@ -65,6 +65,11 @@ cycles simulated by this ``step`` (by ``reset``: cycles run up to the first deci
 and, passed to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
 ``untouched_time`` (100), ``deterministic`` (True: no server noise),
 ``offense_on_ball`` (False). ``render_mode``: only ``None`` (no rendering).
+``record``: a path; every episode (``record_mode="all"``) or only the goals
+(``record_mode="goals"``) is written to that rerun ``.rrd`` file
+(:class:`hfo_sim.recording.EpisodeRecorder`, labels ``env``, ``offense``,
+``teammate_policy``, ``episode``); the file is complete after ``close()``.
+Trials that end before attacker 0 can kick (skipped by ``reset``) are not recorded.
 
 Determinism: ``reset(seed=s)`` seeds ``self.np_random``, which draws every trial
 seed and every random choice of the scripted teammates.
@@ -94,7 +99,8 @@ class HFOEnv(gym.Env):
 
     def __init__(self, offense: int = 1, keeper=None, teammate_policy: str = "scripted",
                  frames_per_trial: int = 200, untouched_time: int = 100, deterministic: bool = True,
-                 offense_on_ball: bool = False, render_mode: str | None = None):
+                 offense_on_ball: bool = False, render_mode: str | None = None, record=None,
+                 record_mode: str = "all"):
         if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
             raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
         if teammate_policy not in POLICIES:
@@ -111,6 +117,9 @@ class HFOEnv(gym.Env):
         self.observation_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
         self.action_space = spaces.Discrete(4)
         self._ready = False
+        self._recorder = _make_recorder(record, record_mode, {"env": "HFO-v0", "offense": self.offense,
+                                                               "teammate_policy": teammate_policy})
+        self._episode = 0
 
     # -- internals ---------------------------------------------------------------
     def _advance(self, first_action: int | None) -> tuple[float, int]:
@@ -143,6 +152,8 @@ class HFOEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         for _ in range(MAX_RESET_ATTEMPTS):
+            if self._recorder is not None:       # a trial skipped below is dropped by the next begin
+                self._recorder.begin_episode(self.game, episode=self._episode)
             self.game.reset(int(self.np_random.integers(_SEED_HIGH)))
             self._advance(None)
             if not self.game.done:
@@ -164,10 +175,29 @@ class HFOEnv(gym.Env):
         self._ready = not done
         terminated = done and status != Status.OUT_OF_TIME
         truncated = done and status == Status.OUT_OF_TIME
+        if done and self._recorder is not None:
+            self._recorder.end_episode(self.game, status)
+            self._episode += 1
         return self._obs(), float(reward), terminated, truncated, {"status": Status(status).name, "cycles": cycles}
 
     def render(self):
         return None
+
+    def close(self):
+        """Close the recording, if any (the ``.rrd`` file is complete afterwards)."""
+        if self._recorder is not None:
+            self._recorder.close()
+
+
+def _make_recorder(record, record_mode: str, labels: dict):
+    """An EpisodeRecorder writing to ``record`` (None: no recording); record_mode "all" or "goals"."""
+    if record_mode not in ("all", "goals"):
+        raise ValueError(f"record_mode must be 'all' or 'goals', got {record_mode!r}")
+    if record is None:
+        return None
+    from hfo_sim.recording import EpisodeRecorder
+
+    return EpisodeRecorder(record, mode=record_mode, labels=labels)
 
 
 def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:

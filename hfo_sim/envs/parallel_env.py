@@ -30,6 +30,10 @@ agents ``offense_0 .. offense_{n-1}`` against the goalkeeper.
 
 Keyword arguments go to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
 ``untouched_time`` (100), ``deterministic`` (True), ``offense_on_ball`` (False).
+``record``: a path; every episode (``record_mode="all"``) or only the goals
+(``record_mode="goals"``) is written to that rerun ``.rrd`` file
+(:class:`hfo_sim.recording.EpisodeRecorder`, labels ``env``, ``offense``, ``episode``);
+complete after ``close()``. Trials that end during their opening MOVE cycles are not recorded.
 """
 
 from __future__ import annotations
@@ -63,9 +67,11 @@ class HFOParallelEnv(ParallelEnv):
 
     def __init__(self, offense: int = 3, keeper=None, frames_per_trial: int = 200, untouched_time: int = 100,
                  deterministic: bool = True, offense_on_ball: bool = False, illegal_action: str = "raise",
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, record=None, record_mode: str = "all"):
         if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
             raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
+        if record_mode not in ("all", "goals"):
+            raise ValueError(f"record_mode must be 'all' or 'goals', got {record_mode!r}")
         if illegal_action not in ("raise", "move"):
             raise ValueError(f"illegal_action must be 'raise' or 'move', got {illegal_action!r}")
         if render_mode is not None:
@@ -85,6 +91,13 @@ class HFOParallelEnv(ParallelEnv):
         self.action_spaces = {a: self._act_space for a in self.possible_agents}
         self._rng = np.random.default_rng()
         self._deciders: list[int] = []
+        self._recorder = None
+        self._episode = 0
+        if record is not None:
+            from hfo_sim.recording import EpisodeRecorder
+
+            self._recorder = EpisodeRecorder(record, mode=record_mode,
+                                             labels={"env": "hfo_v0", "offense": int(offense)})
 
     def observation_space(self, agent):
         return self.observation_spaces[agent]
@@ -103,6 +116,8 @@ class HFOParallelEnv(ParallelEnv):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         for _ in range(_MAX_RESET_ATTEMPTS):
+            if self._recorder is not None:       # a trial skipped below is dropped by the next begin
+                self._recorder.begin_episode(self.game, episode=self._episode)
             self.game.reset(int(self._rng.integers(_SEED_HIGH)))
             if not self.game.done:
                 break
@@ -143,6 +158,9 @@ class HFOParallelEnv(ParallelEnv):
         infos = {a: {"status": status.name, "cycles": int(cycles)} for a in agents}
         if done:
             self.agents = []
+            if self._recorder is not None:
+                self._recorder.end_episode(self.game, status)
+                self._episode += 1
         return obs, rewards, terminations, truncations, infos
 
     def _check(self, agent: str, act, mask: np.ndarray) -> int:
@@ -163,7 +181,9 @@ class HFOParallelEnv(ParallelEnv):
         return None
 
     def close(self):
-        pass
+        """Close the recording, if any (the ``.rrd`` file is complete afterwards)."""
+        if self._recorder is not None:
+            self._recorder.close()
 
 
 def parallel_env(offense: int = 3, **kwargs) -> HFOParallelEnv:

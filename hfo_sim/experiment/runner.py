@@ -111,7 +111,10 @@ class Run:
             actions = []
             for i in deciders:
                 s = rep.encode(dom.observation(i))
-                a = decide(i, s, episode, step)
+                if self.recorder is None:
+                    a = decide(i, s, episode, step)
+                else:
+                    a = self._decide_logged(i, s, episode, step)
                 if prev_s[i] is not None:
                     agents[i].update(prev_s[i], prev_a[i], ret[i], s, a, since[i])
                 prev_s[i] = s
@@ -132,6 +135,15 @@ class Run:
         self.strategy.end_episode(episode)
         if self.recorder is not None:
             self.recorder.end_episode(dom, status=_status_name(dom.status))
+
+    def _decide_logged(self, i, s, episode, step) -> int:
+        """``strategy.decide``, logging each sharing event it adds to the recording."""
+        events = self.strategy.events
+        before = len(events)
+        a = self.strategy.decide(i, s, episode, step)
+        for row in range(before, len(events)):
+            self.recorder.log_event(events.describe(row))
+        return a
 
     # -- one greedy evaluation episode ----------------------------------------------------
     def eval_episode(self, seed: int, episode: int) -> tuple[str, int, float]:
