@@ -30,8 +30,6 @@ value NaN), ``used`` when its action was the one executed.
 from __future__ import annotations
 
 import math
-from numbers import Integral
-
 from .base import KIND_ADVICE, KIND_Q_VALUE, Strategy
 
 
@@ -41,19 +39,7 @@ class AdhocTD(Strategy):
     name = "adhoctd"
     _kind = KIND_ADVICE
 
-    def decide(self, i: int, state, episode: int, step: int) -> int:
-        if not (isinstance(i, Integral) and 0 <= i < self.n_agents):
-            self._check_agent(i)
-        agent = self.agents[i]
-        if not self._try_ask(i, state, episode):
-            return agent.act(state, explore=True)
-        answers = self._answers(i, state, episode, step)
-        if not answers:
-            return agent.act(state, explore=True)
-        self._spent_ask[i] += 1
-        return self._receive(i, state, answers)
-
-    def _answers(self, i: int, state, episode: int, step: int) -> list:
+    def _gather(self, i: int, state, episode: int, step: int) -> list:
         """Ask every other agent; returns ``(action, Q-value, m_visit_j(s, a), event_row)`` tuples."""
         agents = self.agents
         partaker = agents[i]
@@ -88,7 +74,7 @@ class AdhocTD(Strategy):
             answers.append((a_star, value, m_j, row))
         return answers
 
-    def _receive(self, i: int, state, answers: list) -> int:
+    def _use(self, i: int, state, answers: list) -> int:
         """Execute the majority advice (ties uniform)."""
         votes: dict[int, int] = {}
         for answer in answers:

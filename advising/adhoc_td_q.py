@@ -20,7 +20,7 @@ Events are of kind ``"q_value"``.
 from __future__ import annotations
 
 from .adhoc_td import AdhocTD
-from .base import KIND_Q_VALUE
+from .base import KIND_Q_VALUE, Strategy
 
 
 class AdhocTDQ(AdhocTD):
@@ -29,5 +29,4 @@ class AdhocTDQ(AdhocTD):
     name = "adhoctd-q"
     _kind = KIND_Q_VALUE
 
-    def _receive(self, i: int, state, answers: list) -> int:
-        return self._integrate(i, state, answers)
+    _use = Strategy._use            # integrate the Q-values as PSAF does, not AdhocTD's majority vote

@@ -285,9 +285,28 @@ class Strategy(ABC):
         return np.array(self._asks, dtype=np.int64)
 
     # ---------------- contract methods ----------------
-    @abstractmethod
     def decide(self, i: int, state, episode: int, step: int) -> int:
-        """Training decision of agent ``i`` in ``state``; may change Q-values via ``set_q``."""
+        """Training decision of agent ``i`` in ``state``; may change Q-values via ``set_q``.
+
+        The skeleton every advising method shares: if ``i`` asks (:meth:`_try_ask`) and
+        anything arrives (:meth:`_gather`), one ask is spent and :meth:`_use` decides;
+        otherwise ``i`` acts ε-greedily.
+        """
+        if not (isinstance(i, Integral) and 0 <= i < self.n_agents):
+            self._check_agent(i)
+        agent = self.agents[i]
+        if not self._try_ask(i, state, episode):
+            return agent.act(state, explore=True)
+        received = self._gather(i, state, episode, step)
+        if not received:
+            return agent.act(state, explore=True)
+        self._spent_ask[i] += 1
+        return self._use(i, state, received)
+
+    @abstractmethod
+    def _gather(self, i: int, state, episode: int, step: int) -> list:
+        """Ask every other agent for state ``state`` of partaker ``i``; the answers (possibly none)."""
+
 
     def end_episode(self, episode: int) -> None:
         """Close training episode ``episode``: forget the states asked in it."""
@@ -333,8 +352,9 @@ class Strategy(ABC):
         ties = [a for a, v in enumerate(q) if v == top]
         return ties[int(self.rng.integers(len(ties)))]
 
-    def _integrate(self, i: int, state, shared: list) -> int:
-        """Γ and integration (Algorithm 1, lines 10-15) for partaker ``i``.
+    def _use(self, i: int, state, shared: list) -> int:
+        """The partaker's action given the non-empty answers: by default the Q-value
+        integration of PSAF and AdhocTD-Q, Γ and replace (Algorithm 1, lines 10-15).
 
         ``shared`` holds ``(action, value, confidence, event_row)`` tuples in the
         sharers' answering order. For each action, in increasing action order, one

@@ -9,8 +9,6 @@ accepted (and validated) so the same option dict fits every strategy.
 
 from __future__ import annotations
 
-from numbers import Integral
-
 from .base import Strategy
 
 
@@ -19,7 +17,8 @@ class MultiIQL(Strategy):
 
     name = "multi-iql"
 
-    def decide(self, i: int, state, episode: int, step: int) -> int:
-        if not (isinstance(i, Integral) and 0 <= i < self.n_agents):
-            self._check_agent(i)
-        return self.agents[i].act(state, explore=True)
+    def _try_ask(self, i: int, state, episode: int) -> bool:
+        return False                # never asks: decide is the agent's own ε-greedy choice
+
+    def _gather(self, i: int, state, episode: int, step: int) -> list:
+        return []

@@ -30,8 +30,6 @@ not change any visit counter. Every shared Q-value is a row of ``events``
 
 from __future__ import annotations
 
-from numbers import Integral
-
 from .base import KIND_Q_VALUE, Strategy
 
 
@@ -40,19 +38,7 @@ class PSAF(Strategy):
 
     name = "psaf"
 
-    def decide(self, i: int, state, episode: int, step: int) -> int:
-        if not (isinstance(i, Integral) and 0 <= i < self.n_agents):
-            self._check_agent(i)
-        agent = self.agents[i]
-        if not self._try_ask(i, state, episode):
-            return agent.act(state, explore=True)
-        shared = self._collect(i, state, episode, step)
-        if not shared:
-            return agent.act(state, explore=True)
-        self._spent_ask[i] += 1
-        return self._integrate(i, state, shared)
-
-    def _collect(self, i: int, state, episode: int, step: int) -> list:
+    def _gather(self, i: int, state, episode: int, step: int) -> list:
         """Algorithm 2 for every other agent; returns ``(a*, Q, Ψ, event_row)`` tuples."""
         agents = self.agents
         partaker = agents[i]

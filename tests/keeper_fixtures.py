@@ -1,4 +1,4 @@
-"""Keeper classes for the load_keeper tests (imported by spec ``tests.keeper_fixtures:...``)."""
+"""Keeper classes for the tests (also loaded by spec ``tests.keeper_fixtures:...``)."""
 
 from scripted_keeper.base import Move
 
@@ -13,6 +13,18 @@ class CentreKeeper:
 
     def act(self, view) -> Move:
         return Move(51.0, 0.0)
+
+
+class StillKeeper:
+    """Stands where it is (a Move to its own position) and never catches."""
+
+    name = "still"
+
+    def reset(self, rng):
+        pass
+
+    def act(self, view):
+        return Move(float(view.position[0]), float(view.position[1]))
 
 
 class NoActKeeper:

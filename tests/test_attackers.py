@@ -12,16 +12,7 @@ from hfo_sim.attackers import formation_slots, intercept
 from hfo_sim.constants import Action, Status
 from hfo_sim.game import HFOGame
 from scripted_keeper.base import Move
-
-
-class StillKeeper:
-    name = "still"
-
-    def reset(self, rng):
-        pass
-
-    def act(self, view):
-        return Move(float(view.position[0]), float(view.position[1]))
+from tests.keeper_fixtures import StillKeeper
 
 
 def test_intercept_still_ball_hand_value():

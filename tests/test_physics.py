@@ -9,18 +9,7 @@ from hfo_sim.constants import BALL_DECAY, PLAYER_DECAY, SUBSTEP_DISP_BALL_POST, 
 from hfo_sim.game import HFOGame
 from hfo_sim.physics import dash_velocity, kick_effectiveness, kick_velocity_change, substeps_for
 from scripted_keeper.base import Kick, Move
-
-
-class StillKeeper:
-    """Stands where it is (a Move to its own position)."""
-
-    name = "still"
-
-    def reset(self, rng):
-        pass
-
-    def act(self, view):
-        return Move(float(view.position[0]), float(view.position[1]))
+from tests.keeper_fixtures import StillKeeper
 
 
 def game(n=1, **kw):

@@ -8,16 +8,7 @@ import pytest
 from hfo_sim.constants import (CATCHABLE_AREA, RESET_OFFSETS, Action, Status)
 from hfo_sim.game import HFOGame, KeeperError
 from scripted_keeper.base import Catch, Kick, Move
-
-
-class StillKeeper:
-    name = "still"
-
-    def reset(self, rng):
-        pass
-
-    def act(self, view):
-        return Move(float(view.position[0]), float(view.position[1]))
+from tests.keeper_fixtures import StillKeeper
 
 
 class CatchAlways:
