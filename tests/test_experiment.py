@@ -172,3 +172,12 @@ def test_record_all_logs_sharing_events_into_the_replay(tmp_path, monkeypatch):
     shared = [t for r in read_rows(rrd, "/events") for t in r["TextLog:text"] if "-> agent" in t]
     assert len(shared) == len(arrays["event_episode"]) > 0
     assert [e["outcome"] for e in episodes if e["phase"] == "train"] == arrays["train_status"].tolist()
+
+
+def test_ray_backend_gives_the_local_results(tmp_path):
+    pytest.importorskip("ray", reason="the ray extra is not installed (pip install '.[ray]')")
+    args = ["--domain", "spread", "--method", "psaf", "--runs", "2", "--seed", "4", "--no-report",
+            "--workers", "2", *TINY["spread"]]
+    assert _train(*args, "--out", str(tmp_path / "local")) == 0
+    assert _train(*args, "--backend", "ray", "--out", str(tmp_path / "ray")) == 0
+    _assert_same_results(tmp_path / "local", tmp_path / "ray")
