@@ -28,6 +28,23 @@ ACTION_NAMES = ("Stay", "Up", "Down", "Left", "Right")
 #: Cell displacement ``(dx, dy)`` of each action, indexed by action id.
 ACTION_DELTAS = ((0, 0), (0, 1), (0, -1), (-1, 0), (1, 0))
 
+def episode_rng(max_steps, rng, seed) -> np.random.Generator:
+    """Check the arguments both grid cores share and return their random generator.
+
+    ``max_steps``: an int >= 1; ``rng``: a numpy Generator or None; ``seed``: an int or
+    None (not both ``rng`` and ``seed``). Raises a one-line ValueError / TypeError.
+    """
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+    if rng is not None and seed is not None:
+        raise ValueError("give either rng or seed, not both")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
+        raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+    return rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
+
+
 #: Statuses that end an episode by success (``terminations``); ``OUT_OF_TIME``
 #: ends it by truncation.
 _SUCCESS = ("CAPTURED", "COVERED")

@@ -51,7 +51,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, episode_rng
 
 #: State representation of the paper for this domain (tile coding, 8 tilings of
 #: width 0.5 over the normalised relative coordinates; SPEC section 4).
@@ -88,22 +88,15 @@ class PredatorPreyCore:
             raise ValueError(f"size must be an int >= 3 (cells per side), got {size!r}")
         if not isinstance(wrap, (bool, np.bool_)):
             raise TypeError(f"wrap must be a bool, got {type(wrap).__name__}")
-        if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-            raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+        rng = episode_rng(max_steps, rng, seed)
         if not isinstance(prey_random, (int, float, np.floating, np.integer)) or not 0.0 <= prey_random <= 1.0:
             raise ValueError(f"prey_random must be a probability in [0, 1], got {prey_random!r}")
-        if rng is not None and not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
-        if rng is not None and seed is not None:
-            raise ValueError("give either rng or seed, not both")
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
-            raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
         n = int(size)
         self.size = n
         self.wrap = bool(wrap)
         self.max_steps = int(max_steps)
         self.prey_random = float(prey_random)
-        self._rng = rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
+        self._rng = rng
         self._u: list[float] = []
         self._ui = 0
         n_cells = n * n

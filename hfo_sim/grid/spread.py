@@ -44,7 +44,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, episode_rng
 
 #: State representation of the paper for this domain: tabular, key = round(obs * 6).
 REPRESENTATION = {"kind": "tabular", "scale": 6}
@@ -74,14 +74,7 @@ class SpreadCore:
                  seed: int | None = None):
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 2 <= size <= MAX_SIZE:
             raise ValueError(f"size must be an int in [2, {MAX_SIZE}] (cells per side), got {size!r}")
-        if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-            raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
-        if rng is not None and not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
-        if rng is not None and seed is not None:
-            raise ValueError("give either rng or seed, not both")
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
-            raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+        rng = episode_rng(max_steps, rng, seed)
         n = int(size)
         self.size = n
         self.max_steps = int(max_steps)
@@ -97,7 +90,7 @@ class SpreadCore:
             raise ValueError(f"the two landmarks must be distinct cells, got {list(landmarks)}")
         self.landmarks = ((l1 % n, l1 // n), (l2 % n, l2 // n))
         self._l1, self._l2 = l1, l2
-        self._rng = rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
+        self._rng = rng
         self._u: list[float] = []
         self._ui = 0
         n_cells = n * n
