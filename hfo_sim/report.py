@@ -56,6 +56,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from hfo_sim.cli import Parser, UsageError
 from hfo_sim.experiment import results
 from hfo_sim.experiment.config import HIGHER_IS_BETTER, METHODS, PROTOCOLS, parse_budget
 
@@ -673,15 +674,6 @@ def bench_report(n_runs: int = 10, n_points: int = 500, n_events: int = 1000, se
 
 # --------------------------------------------------------------------------- CLI
 
-class _UsageError(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, no usage dump; main() turns it into exit code 2
-        raise _UsageError(message)
-
-
 def _episode(text: str) -> float:
     try:
         v = float(text)
@@ -694,7 +686,7 @@ def _episode(text: str) -> float:
 
 def main(argv=None) -> int:
     """``python -m hfo_sim.report RESULTS_DIR [--out DIR] [--zoom-from EPISODE]``; 0 on success, 2 on bad input."""
-    parser = _Parser(prog="python -m hfo_sim.report",
+    parser = Parser(prog="python -m hfo_sim.report",
                      description="Tables, tests and figures of a results folder of hfo_sim.train.")
     parser.add_argument("results_dir", help="the results folder (holds manifest.json and runs/)")
     parser.add_argument("--out", default=None, help="output folder (default: RESULTS_DIR/report)")
@@ -703,7 +695,7 @@ def main(argv=None) -> int:
     try:
         args = parser.parse_args(argv)
         out = make_report(args.results_dir, args.out, zoom_from=args.zoom_from)
-    except (_UsageError, ValueError, TypeError, OSError) as exc:
+    except (UsageError, ValueError, TypeError, OSError) as exc:
         msg = " ".join(str(exc).split())
         print(f"hfo_sim.report: error: {msg}", file=sys.stderr)
         return 2

@@ -24,43 +24,11 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
+from .cli import Parser, UsageError, int_at_least
 from .experiment import results
 from .experiment.config import DOMAINS, LEARNERS, METHODS, PROTOCOLS, RunConfig, budget_str, parse_budget
 
 RECORD_CHOICES = ("none", "goals", "eval", "all")
-
-
-class UsageError(Exception):
-    """Bad command-line input: reported as one line, exit code 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit code 2, no usage dump
-        raise UsageError(message)
-
-
-def _positive_int(name):
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive integer, got {text!r}") from None
-        if v <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive integer, got {text!r}")
-        return v
-    return parse
-
-
-def _nonneg_int(name):
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a non-negative integer, got {text!r}") from None
-        if v < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a non-negative integer, got {text!r}")
-        return v
-    return parse
 
 
 def _unit_float(name, low_open=False):
@@ -97,7 +65,7 @@ def _budget(text):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m hfo_sim.train",
+    p = Parser(prog="python -m hfo_sim.train",
                 description="Train teams of SARSA(λ)/Q(λ) learners with an advising method (PSAF, AdhocTD, "
                             "AdhocTD-Q, Multi-IQL) on HFO, Predator-Prey or Spread, and report the learning curves.")
     p.add_argument("--method", nargs="+", choices=METHODS, default=None, metavar="METHOD",
@@ -105,16 +73,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--domain", choices=DOMAINS, default="hfo", help="domain (default: hfo)")
     p.add_argument("--budget", nargs="+", type=_budget, default=None, metavar="B",
                    help="b_ask = b_give per agent, non-negative integers or 'inf', several allowed (default: inf)")
-    p.add_argument("--episodes", type=_positive_int("--episodes"), default=None,
+    p.add_argument("--episodes", type=int_at_least("--episodes", 1), default=None,
                    help="training episodes per run (default: the paper's, HFO 10000, Predator-Prey 10000, Spread 50000)")
-    p.add_argument("--eval-every", type=_positive_int("--eval-every"), default=None,
+    p.add_argument("--eval-every", type=int_at_least("--eval-every", 1), default=None,
                    help="training episodes between evaluations (default: HFO 20, Predator-Prey 100, Spread 100)")
-    p.add_argument("--eval-episodes", type=_nonneg_int("--eval-episodes"), default=None,
+    p.add_argument("--eval-episodes", type=int_at_least("--eval-episodes", 0), default=None,
                    help="greedy evaluation episodes per evaluation; 0 averages the training episodes instead "
                         "(default: HFO 100, Predator-Prey 0, Spread 100)")
-    p.add_argument("--runs", type=_positive_int("--runs"), default=1, help="independent runs per configuration (default: 1)")
-    p.add_argument("--seed", type=_nonneg_int("--seed"), default=0, help="root seed; each (configuration, run) derives its own (default: 0)")
-    p.add_argument("--workers", type=_positive_int("--workers"), default=None, help="worker processes (default: all cores)")
+    p.add_argument("--runs", type=int_at_least("--runs", 1), default=1, help="independent runs per configuration (default: 1)")
+    p.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="root seed; each (configuration, run) derives its own (default: 0)")
+    p.add_argument("--workers", type=int_at_least("--workers", 1), default=None, help="worker processes (default: all cores)")
     p.add_argument("--backend", choices=("local", "ray"), default="local",
                    help="local worker processes, or a Ray cluster (pip install 'hfo_sim[ray]') (default: local)")
     p.add_argument("--address", default=None, help="with --backend ray: address of an existing cluster (default: start one here)")
@@ -138,9 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ask-conditions", choices=("reference", "none"), default=None,
                    help="reference: ask only after the first finished episode and once per state per episode, as the "
                         "reference HFO implementation does; none: ask at every decision (default: HFO reference, grids none)")
-    p.add_argument("--offense", type=_positive_int("--offense"), default=None, help="HFO: attackers (default: 3)")
-    p.add_argument("--grid-size", type=_positive_int("--grid-size"), default=None, help="Predator-Prey: N of the N x N grid (default: 10)")
-    p.add_argument("--max-steps", type=_positive_int("--max-steps"), default=None,
+    p.add_argument("--offense", type=int_at_least("--offense", 1), default=None, help="HFO: attackers (default: 3)")
+    p.add_argument("--grid-size", type=int_at_least("--grid-size", 1), default=None, help="Predator-Prey: N of the N x N grid (default: 10)")
+    p.add_argument("--max-steps", type=int_at_least("--max-steps", 1), default=None,
                    help="episode limit: HFO frames_per_trial in cycles (default 200), Predator-Prey steps (default 2500), "
                         "Spread steps (default 20)")
     p.add_argument("--record", choices=RECORD_CHOICES, default="none",

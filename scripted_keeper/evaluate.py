@@ -49,6 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hfo_sim.cli import Parser, UsageError, int_at_least
 from hfo_sim.constants import Status
 from scripted_keeper.base import KeeperError, keeper_name
 from scripted_keeper.loading import is_keeper, load_keeper
@@ -71,10 +72,6 @@ OUTCOME_LABELS = {
 Z95 = 1.959963984540054
 ALPHA = 0.05
 PROG = "scripted_keeper.evaluate"
-
-
-class UsageError(ValueError):
-    """A bad command line."""
 
 
 # ----------------------------------------------------------------------------- statistics
@@ -338,35 +335,8 @@ def bench_evaluate(episodes: int = 300, seed: int = 0) -> dict:
 
 
 # ----------------------------------------------------------------------------- CLI
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        raise UsageError(message)
-
-
-def _positive(name):
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an int >= 1, got {text!r}") from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be an int >= 1, got {v}")
-        return v
-    return parse
-
-
-def _seed(text):
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seed must be an int >= 0, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"--seed must be an int >= 0, got {v}")
-    return v
-
-
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=f"python -m {PROG}", description="Goalkeepers against attackers on common seeded HFO trials: "
+    p = Parser(prog=f"python -m {PROG}", description="Goalkeepers against attackers on common seeded HFO trials: "
                 "goals conceded, catches, out of bounds and timeouts with 95% Wilson intervals; "
                 "--compare tests each pair's goals conceded with McNemar's exact test.")
     p.add_argument("--keeper", default=None,
@@ -376,11 +346,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--offense", default="scripted",
                    help="random, shoot, scripted, or a team .npz saved by hfo_sim.train --save-agents "
                         "(default: scripted)")
-    p.add_argument("--episodes", type=_positive("--episodes"), default=1000, help="trials per keeper (default: 1000)")
-    p.add_argument("--seed", type=_seed, default=0, help="root seed of the trials (default: 0)")
-    p.add_argument("--attackers", type=_positive("--attackers"), default=None,
+    p.add_argument("--episodes", type=int_at_least("--episodes", 1), default=1000, help="trials per keeper (default: 1000)")
+    p.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="root seed of the trials (default: 0)")
+    p.add_argument("--attackers", type=int_at_least("--attackers", 1), default=None,
                    help="attackers of a policy offense, 1-4 (default: 3; a team sets its own)")
-    p.add_argument("--frames-per-trial", type=_positive("--frames-per-trial"), default=200,
+    p.add_argument("--frames-per-trial", type=int_at_least("--frames-per-trial", 1), default=200,
                    help="cycles before a trial ends OUT_OF_TIME (default: 200)")
     p.add_argument("--record", choices=("goals",), default=None,
                    help="goals: write the trials with a goal conceded to recordings/ (rerun .rrd)")
