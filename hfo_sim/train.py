@@ -107,7 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="reference: ask only after the first finished episode and once per state per episode, as the "
                         "reference HFO implementation does; none: ask at every decision (default: HFO reference, grids none)")
     p.add_argument("--offense", type=int_at_least("--offense", 1), default=None, help="HFO: attackers (default: 3)")
-    p.add_argument("--grid-size", type=int_at_least("--grid-size", 1), default=None, help="Predator-Prey: N of the N x N grid (default: 10)")
+    p.add_argument("--grid-size", type=int_at_least("--grid-size", 1), default=None, help="Predator-Prey: N of the N x N torus (default: 5; SPEC's 10 gives the learners no capture to learn from)")
     p.add_argument("--max-steps", type=int_at_least("--max-steps", 1), default=None,
                    help="episode limit: HFO frames_per_trial in cycles (default 200), Predator-Prey steps (default 2500), "
                         "Spread steps (default 20)")
@@ -133,7 +133,7 @@ def configs_from_args(args) -> list[RunConfig]:
     if args.domain == "hfo" and eval_episodes == 0:
         raise UsageError("--eval-episodes 0 is only allowed for predator-prey; HFO and Spread need evaluation episodes")
     conditions = args.ask_conditions or ("reference" if args.domain == "hfo" else "none")
-    options = {}
+    options = dict(proto.get("domain_options", {}))
     if args.offense is not None:
         if args.domain != "hfo":
             raise UsageError("--offense applies to --domain hfo only")

@@ -181,3 +181,11 @@ def test_ray_backend_gives_the_local_results(tmp_path):
     assert _train(*args, "--out", str(tmp_path / "local")) == 0
     assert _train(*args, "--backend", "ray", "--out", str(tmp_path / "ray")) == 0
     _assert_same_results(tmp_path / "local", tmp_path / "ray")
+
+
+def test_predator_prey_protocol_runs_on_a_5x5_torus_unless_told():
+    parse = train.build_parser().parse_args
+    (cfg,) = train.configs_from_args(parse(["--domain", "predator-prey"]))
+    assert dict(cfg.domain_options) == {"size": 5} and cfg.episodes == 10_000 and cfg.learner == "q"
+    (cfg,) = train.configs_from_args(parse(["--domain", "predator-prey", "--grid-size", "10"]))
+    assert dict(cfg.domain_options) == {"size": 10}

@@ -9,11 +9,12 @@ Measured (wall-clock seconds via ``time.perf_counter`` on the calling process, o
   training episodes of two independent SARSA(lambda) learners (tabular, alpha 0.1,
   gamma 0.9, lambda 0.9, epsilon 0.1), and every 100 training episodes 100 greedy
   evaluation episodes (ARS).  Target: < 10 s.
-* ``pp_run_s``: one Predator-Prey run: 10,000 training episodes of four independent
-  Q(lambda) learners (tile coding, 8 tilings of width 0.5); the protocol's evaluation is
-  the training episodes themselves.  Target: < 60 s.  ``pp_episodes`` < 10,000 times the
-  first episodes and extrapolates linearly (an over-estimate: episodes shorten as the
-  predators learn); ``pp_extrapolated`` says whether that happened.
+* ``pp_run_s``: one Predator-Prey run of the protocol (5 x 5 torus): 10,000 training
+  episodes of four independent Q(lambda) learners (tile coding, 8 tilings of width 0.5);
+  the protocol's evaluation is the training episodes themselves.  Target: < 60 s.
+  ``pp_episodes`` < 10,000 times the first episodes and extrapolates linearly (an
+  over-estimate: episodes shorten as the predators learn); ``pp_extrapolated`` says whether
+  that happened.  ``pp10_*``: the same on SPEC's 10 x 10 torus, where nothing is captured.
 * ``sweep_*_core_hours``: the paper's whole sweep on this machine, extrapolated from the
   single runs without advising: Spread 1,000 runs x 12 configurations, Predator-Prey
   100 x 12 (core-hours; divide by the cores used).
@@ -53,14 +54,16 @@ def core_steps_per_s(core, n_steps: int, seed: int = 0, observe: bool = True) ->
     return n_steps / (time.perf_counter() - t0)
 
 
-def _protocol_run(domain: str, episodes: int, eval_every: int, eval_episodes: int, seed: int):
+def _protocol_run(domain: str, episodes: int, eval_every: int, eval_episodes: int, seed: int, **options):
     """One Multi-IQL run of the project's runner (no advising); returns (seconds, meta, arrays)."""
     from ..experiment.config import PROTOCOLS, RunConfig
     from ..experiment.runner import Run
 
     proto = PROTOCOLS[domain]
+    options = {**proto.get("domain_options", {}), **options}
     cfg = RunConfig(domain=domain, method="multi-iql", episodes=episodes, eval_every=eval_every,
-                    eval_episodes=eval_episodes, learner=proto["learner"], v_a=proto["v_a"], v_b=proto["v_b"])
+                    eval_episodes=eval_episodes, learner=proto["learner"], v_a=proto["v_a"], v_b=proto["v_b"],
+                    domain_options=tuple(sorted(options.items())))
     run = Run(cfg, 0, seed)
     t0 = time.perf_counter()
     meta, arrays = run.execute()
@@ -78,22 +81,23 @@ def spread_run(episodes: int = 50_000, eval_every: int = 100, eval_episodes: int
             "spread_auc": float(np.trapezoid(ars)) if len(ars) > 1 else float("nan")}
 
 
-def pp_run(episodes: int = 10_000, seed: int = 0) -> dict:
-    """Predator-Prey training with four Q(lambda) learners (the runner, Multi-IQL); timing and steps to capture."""
-    dt, _, arrays = _protocol_run("predator-prey", episodes, min(100, episodes), 0, seed)
+def pp_run(episodes: int = 10_000, seed: int = 0, size: int = 5) -> dict:
+    """Predator-Prey training with four Q(lambda) learners (the runner, Multi-IQL) on a ``size`` torus;
+    timing and steps to capture."""
+    dt, _, arrays = _protocol_run("predator-prey", episodes, min(100, episodes), 0, seed, size=size)
     lengths = arrays["train_cycles"]
     return {"pp_episodes": episodes, "pp_time_s": dt, "pp_steps": int(lengths.sum()),
             "pp_tg_first_block": float(lengths[:100].mean()), "pp_tg_last_block": float(lengths[-100:].mean()),
             "pp_steps_per_s_with_learners": float(lengths.sum()) / dt}
 
 
-def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_episodes: int = 20,
-               seed: int = 0) -> dict:
-    """All grid timings (see the module docstring); about a minute on one core with the defaults.
+def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_episodes: int = 10_000,
+               pp10_episodes: int = 20, seed: int = 0) -> dict:
+    """All grid timings (see the module docstring); about five minutes on one core with the defaults.
 
-    ``pp_episodes`` defaults to 20: untrained predators almost never capture on the
-    10 x 10 torus, so early episodes run the full 2,500 steps and a full 10,000-episode
-    run would take hours; the 20 are timed and extrapolated.
+    Predator-Prey: the protocol's 5 x 5 torus, ``pp_episodes`` timed (extrapolated to 10,000
+    when fewer); SPEC's 10 x 10, where untrained predators never capture and every episode runs
+    the full 2,500 steps, ``pp10_episodes`` timed and extrapolated.
     """
     out: dict = {}
     out["pp_core_steps_per_s"] = core_steps_per_s(PredatorPreyCore(), core_steps, seed)
@@ -107,11 +111,15 @@ def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_epis
     out["spread_run_full_s"] = sp["spread_run_s"] * scale
     out["spread_target_s"] = 10.0
 
-    pr = pp_run(pp_episodes, seed=seed)
+    pr = pp_run(pp_episodes, seed=seed, size=5)
     out.update(pr)
     out["pp_extrapolated"] = pp_episodes < 10_000
     out["pp_run_s"] = pr["pp_time_s"] * 10_000 / pp_episodes
     out["pp_target_s"] = 60.0
+    p10 = pp_run(pp10_episodes, seed=seed, size=10)
+    out["pp10_episodes"] = pp10_episodes
+    out["pp10_steps_per_s_with_learners"] = p10["pp_steps_per_s_with_learners"]
+    out["pp10_run_s_extrapolated"] = p10["pp_time_s"] * 10_000 / pp10_episodes
 
     out["sweep_spread_core_hours"] = out["spread_run_full_s"] * SPREAD_RUNS * CONFIGS / 3600
     out["sweep_pp_core_hours"] = out["pp_run_s"] * PP_RUNS * CONFIGS / 3600

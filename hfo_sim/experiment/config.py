@@ -22,13 +22,18 @@ LEARNERS = ("sarsa", "q")
 #: Per domain: the paper's protocol and learner. ``metric`` is the evaluation
 #: metric the curves and AUCs use; ``eval_episodes = 0`` means the metric is
 #: averaged over blocks of ``eval_every`` training episodes (Predator-Prey).
+#: ``domain_options`` are the protocol's domain settings. Predator-Prey runs on a
+#: 5 x 5 torus, not SPEC's 10 x 10 (the paper does not state N): on 10 x 10 untrained
+#: predators never capture the fleeing prey (0 of 60 episodes), so Q(λ) never sees a
+#: reward; on 5 x 5 they do, and learn (docs/predator_prey_study.md).
 PROTOCOLS: dict[str, dict] = {
     "hfo": dict(episodes=10_000, eval_every=20, eval_episodes=100, runs=50,
                 budgets=(math.inf, 150, 50), learner="sarsa", metric="gp",
                 metrics=("gp", "tg"), v_a=0.5, v_b=1.5, explore="reference"),
     "predator-prey": dict(episodes=10_000, eval_every=100, eval_episodes=0, runs=100,
                           budgets=(math.inf, 2500, 1800), learner="q", metric="tg",
-                          metrics=("tg",), v_a=0.2, v_b=1.0, explore="uniform"),
+                          metrics=("tg",), v_a=0.2, v_b=1.0, explore="uniform",
+                          domain_options={"size": 5}),
     "spread": dict(episodes=50_000, eval_every=100, eval_episodes=100, runs=1000,
                    budgets=(math.inf, 3000, 1500), learner="sarsa", metric="ars",
                    metrics=("ars",), v_a=1.0, v_b=0.5, explore="uniform"),
