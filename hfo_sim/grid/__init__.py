@@ -45,6 +45,38 @@ def episode_rng(max_steps, rng, seed) -> np.random.Generator:
     return rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
 
 
+class UniformStream:
+    """Uniforms in [0, 1) from ``self._rng``, drawn 4,096 at a time (cheap per step), reseedable.
+
+    Base of both grid cores; they set ``self._rng`` (from :func:`episode_rng`).
+    """
+
+    BLOCK = 4096
+    _u: list = []          # the current block (replaced, never mutated) and the next index in it
+    _ui = 0
+
+    def _reseed(self, seed) -> None:
+        """A new generator from ``seed`` and a fresh stream; ``None`` keeps the stream going.
+
+        Raises TypeError for a seed that is not an int.
+        """
+        if seed is None:
+            return
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
+        self._rng = np.random.default_rng(int(seed))
+        self._u = []
+        self._ui = 0
+
+    def _uniform(self) -> float:
+        i = self._ui
+        if i >= len(self._u):
+            self._u = self._rng.random(self.BLOCK).tolist()
+            i = 0
+        self._ui = i + 1
+        return self._u[i]
+
+
 #: Statuses that end an episode by success (``terminations``); ``OUT_OF_TIME``
 #: ends it by truncation.
 _SUCCESS = ("CAPTURED", "COVERED")

@@ -51,7 +51,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, episode_rng
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, episode_rng
 
 #: State representation of the paper for this domain (tile coding, 8 tilings of
 #: width 0.5 over the normalised relative coordinates; SPEC section 4).
@@ -64,10 +64,9 @@ _PERMUTATIONS = tuple(itertools.permutations(range(_N_MOVERS)))   # 120 orders
 _N_PERMS = len(_PERMUTATIONS)
 #: Mover indices seen by predator i, in observation order (other predators, then the prey).
 _OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PREDATORS))
-_BLOCK = 4096                  # uniforms drawn from the generator at a time
 
 
-class PredatorPreyCore:
+class PredatorPreyCore(UniformStream):
     """Lean Predator-Prey core (domain contract of ``docs/architecture.md``).
 
     Parameters: ``size`` N >= 3 (cells per side, default 10), ``wrap`` (torus,
@@ -97,8 +96,6 @@ class PredatorPreyCore:
         self.max_steps = int(max_steps)
         self.prey_random = float(prey_random)
         self._rng = rng
-        self._u: list[float] = []
-        self._ui = 0
         n_cells = n * n
         self._n_cells = n_cells
         # Precomputed tables (plain Python lists: fastest for scalar lookups).
@@ -131,23 +128,10 @@ class PredatorPreyCore:
         self.episode_cycles = 0
 
     # --- randomness -------------------------------------------------------
-    def _uniform(self) -> float:
-        i = self._ui
-        if i >= len(self._u):
-            self._u = self._rng.random(_BLOCK).tolist()
-            i = 0
-        self._ui = i + 1
-        return self._u[i]
-
     # --- episode ----------------------------------------------------------
     def reset(self, seed: int | None = None) -> None:
         """Start an episode at distinct random cells (``seed`` reseeds the generator)."""
-        if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-                raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
-            self._rng = np.random.default_rng(int(seed))
-            self._u = []
-            self._ui = 0
+        self._reseed(seed)
         n_cells = self._n_cells
         while True:
             cells: list[int] = []

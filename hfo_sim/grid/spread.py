@@ -44,7 +44,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, episode_rng
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, episode_rng
 
 #: State representation of the paper for this domain: tabular, key = round(obs * 6).
 REPRESENTATION = {"kind": "tabular", "scale": 6}
@@ -52,10 +52,9 @@ REPRESENTATION = {"kind": "tabular", "scale": 6}
 N_AGENTS = 2
 DEFAULT_LANDMARKS = ((1, 1), (4, 4))
 MAX_SIZE = 24                  # the observation table has size**4 rows (24: 2.7 M floats)
-_BLOCK = 4096                  # uniforms drawn from the generator at a time
 
 
-class SpreadCore:
+class SpreadCore(UniformStream):
     """Lean Spread core (domain contract of ``docs/architecture.md``).
 
     Parameters: ``size`` in [2, 24] (cells per side, default 6; the observation
@@ -91,8 +90,6 @@ class SpreadCore:
         self.landmarks = ((l1 % n, l1 // n), (l2 % n, l2 // n))
         self._l1, self._l2 = l1, l2
         self._rng = rng
-        self._u: list[float] = []
-        self._ui = 0
         n_cells = n * n
         self._n_cells = n_cells
         move = []
@@ -125,26 +122,13 @@ class SpreadCore:
             raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
         return x + n * y
 
-    def _uniform(self) -> float:
-        i = self._ui
-        if i >= len(self._u):
-            self._u = self._rng.random(_BLOCK).tolist()
-            i = 0
-        self._ui = i + 1
-        return self._u[i]
-
     def _both_covered(self, p0: int, p1: int) -> bool:
         l1, l2 = self._l1, self._l2
         return (p0 == l1 and p1 == l2) or (p0 == l2 and p1 == l1)
 
     def reset(self, seed: int | None = None) -> None:
         """Start an episode at random cells (``seed`` reseeds the generator)."""
-        if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-                raise TypeError(f"seed must be an int or None, got {type(seed).__name__}")
-            self._rng = np.random.default_rng(int(seed))
-            self._u = []
-            self._ui = 0
+        self._reseed(seed)
         n_cells = self._n_cells
         while True:
             p0 = int(self._uniform() * n_cells)
