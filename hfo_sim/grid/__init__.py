@@ -45,6 +45,17 @@ def episode_rng(max_steps, rng, seed) -> np.random.Generator:
     return rng if rng is not None else np.random.default_rng(None if seed is None else int(seed))
 
 
+def cell_index(xy, what: str, n: int) -> int:
+    """The flat index ``x + n*y`` of cell ``xy`` on an ``n`` x ``n`` grid; a clear error naming ``what`` otherwise."""
+    try:
+        x, y = (int(v) for v in xy)
+    except (TypeError, ValueError):
+        raise TypeError(f"{what} position must be an (x, y) pair of ints, got {xy!r}") from None
+    if not (0 <= x < n and 0 <= y < n):
+        raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
+    return x + n * y
+
+
 class UniformStream:
     """Uniforms in [0, 1) from ``self._rng``, drawn 4,096 at a time (cheap per step), reseedable.
 

@@ -51,7 +51,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, episode_rng
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, cell_index, episode_rng
 
 #: State representation of the paper for this domain (tile coding, 8 tilings of
 #: width 0.5 over the normalised relative coordinates; SPEC section 4).
@@ -157,14 +157,7 @@ class PredatorPreyCore(UniformStream):
         self._place(cells)
 
     def _cell(self, xy, what: str) -> int:
-        n = self.size
-        try:
-            x, y = (int(v) for v in xy)
-        except (TypeError, ValueError):
-            raise TypeError(f"{what} position must be an (x, y) pair of ints, got {xy!r}") from None
-        if not (0 <= x < n and 0 <= y < n):
-            raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
-        return x + n * y
+        return cell_index(xy, what, self.size)
 
     def _place(self, cells: list[int]) -> None:
         occ = self._occ

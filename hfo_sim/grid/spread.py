@@ -44,7 +44,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, episode_rng
+from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, cell_index, episode_rng
 
 #: State representation of the paper for this domain: tabular, key = round(obs * 6).
 REPRESENTATION = {"kind": "tabular", "scale": 6}
@@ -113,14 +113,7 @@ class SpreadCore(UniformStream):
         self.episode_cycles = 0
 
     def _cell(self, xy, what: str) -> int:
-        n = self.size
-        try:
-            x, y = (int(v) for v in xy)
-        except (TypeError, ValueError):
-            raise TypeError(f"{what} position must be an (x, y) pair of ints, got {xy!r}") from None
-        if not (0 <= x < n and 0 <= y < n):
-            raise ValueError(f"{what} position {xy!r} is outside the grid; x and y must be in [0, {n})")
-        return x + n * y
+        return cell_index(xy, what, self.size)
 
     def _both_covered(self, p0: int, p1: int) -> bool:
         l1, l2 = self._l1, self._l2
