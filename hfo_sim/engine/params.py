@@ -1,0 +1,141 @@
+"""The soccer server's parameters as the HFO platform runs it: one place for every number of the field.
+
+Values are the defaults of rcssserver (``src/serverparam.cpp``, the version LARG/HFO
+pins: github.com/mhauskn/rcssserver) and of its default player type (type 0: every
+HFO player, since HFO starts no online coach that could change types), as librcsc
+derives them (``rcsc/common/player_type.cpp``, ``PlayerType::initAdditionalParams``).
+
+Units: metres, cycles (1 cycle = 100 ms), speeds in m/cycle, angles in degrees
+(the protocol's unit; librcsc's ``AngleDeg``), powers in the server's units
+(dash -100..100, kick 0..100). The offense (the server's LEFT side) attacks the
+goal at x = +52.5.
+
+These are module-level constants so that numba compiles them into the kernels.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# --- field (rcssserver ServerParam PITCH_*, GOAL_*, PENALTY_*) ---------------------------------
+PITCH_HALF_LENGTH = 52.5          # goal line at x = +52.5
+PITCH_HALF_WIDTH = 34.0           # touch lines at |y| = 34
+GOAL_HALF_WIDTH = 7.01            # goal_width 14.02
+GOAL_DEPTH = 2.44
+GOAL_POST_RADIUS = 0.06
+PENALTY_AREA_LENGTH = 16.5
+PENALTY_AREA_HALF_WIDTH = 20.16   # penalty_area_width 40.32
+PENALTY_AREA_X = PITCH_HALF_LENGTH - PENALTY_AREA_LENGTH   # 36.0
+GOAL_AREA_LENGTH = 5.5
+GOAL_AREA_HALF_WIDTH = 9.16
+# post centres as rcssserver models them (object.cpp nearestPost): just outside the mouth
+POST_X = PITCH_HALF_LENGTH - GOAL_POST_RADIUS                # 52.44
+POST_Y = GOAL_HALF_WIDTH + GOAL_POST_RADIUS                  # 7.07
+
+# --- ball (ball_size, ball_decay, ball_rand, ball_speed_max, ball_accel_max) --------------------
+BALL_SIZE = 0.085
+BALL_DECAY = 0.94
+BALL_RAND = 0.05
+BALL_SPEED_MAX = 3.0
+BALL_ACCEL_MAX = 2.7
+
+# --- players (the default player type) --------------------------------------------------------
+PLAYER_SIZE = 0.3
+PLAYER_DECAY = 0.4
+PLAYER_RAND = 0.1
+PLAYER_SPEED_MAX = 1.05
+PLAYER_ACCEL_MAX = 1.0
+INERTIA_MOMENT = 5.0
+DASH_POWER_RATE = 0.006
+KICK_POWER_RATE = 0.027
+KICKABLE_MARGIN = 0.7
+KICK_RAND = 0.1
+EXTRA_STAMINA = 50.0
+EFFORT_MAX = 1.0
+EFFORT_MIN = 0.6
+KICKABLE_AREA = PLAYER_SIZE + KICKABLE_MARGIN + BALL_SIZE    # 1.085, centre to centre
+
+# --- commands -----------------------------------------------------------------------------------
+MAX_DASH_POWER = 100.0
+MIN_DASH_POWER = -100.0
+MAX_DASH_ANGLE = 180.0
+MIN_DASH_ANGLE = -180.0
+DASH_ANGLE_STEP = 45.0            # dash directions are rounded to multiples of this
+SIDE_DASH_RATE = 0.4
+BACK_DASH_RATE = 0.6
+MAX_POWER = 100.0                 # kick power
+MIN_POWER = 0.0
+MAX_MOMENT = 180.0
+MIN_MOMENT = -180.0
+
+# --- stamina (stamina_max, stamina_inc_max, recover_*, effort_*, stamina_capacity) ----------------
+STAMINA_MAX = 8000.0
+STAMINA_INC_MAX = 45.0
+RECOVER_DEC_THR = 0.3
+RECOVER_DEC = 0.002
+RECOVER_MIN = 0.5
+EFFORT_DEC_THR = 0.3
+EFFORT_DEC = 0.005
+EFFORT_INC_THR = 0.6
+EFFORT_INC = 0.01
+STAMINA_CAPACITY = 130600.0
+
+# --- goalie (catchable_area_l/w, catch_probability, catch_ban_cycle) -----------------------------
+CATCH_AREA_LENGTH = 1.2
+CATCH_AREA_WIDTH = 1.0
+CATCH_PROBABILITY = 1.0
+CATCH_BAN_CYCLE = 5
+# librcsc ServerParam::catchableArea(): the catch rectangle's far corner
+CATCHABLE_AREA = math.sqrt(CATCH_AREA_LENGTH ** 2 + (CATCH_AREA_WIDTH * 0.5) ** 2)   # 1.3
+
+# --- HFO (rcssserver referee.cpp HFORef) ----------------------------------------------------------
+TURNOVER_TIME = 2                 # a defender holding the ball this long captures it
+HFO_BALL_X = (0.0, 0.2)           # reset: ball x in [min, max] * pitch half length
+HFO_BALL_Y = (-0.8, 0.8)          # reset: ball y in [min, max] * pitch half width
+HFO_OFFSETS = ((-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2), (-2, -2), (-2, 2), (2, 2), (2, -2))
+HFO_OFFSET_SCALE = 0.1 * 2.0 * PITCH_HALF_LENGTH      # .1 * pitch_length = 10.5
+HFO_CLAMP_X = (-0.1, PITCH_HALF_LENGTH)
+HFO_CLAMP_Y = 0.4 * 2.0 * PITCH_HALF_WIDTH            # .4 * pitch_width = 27.2
+HFO_OFFENSE_UNUMS = (7, 8, 9, 10)                     # bin/Trainer.py: sorted(offenseOrder[1:n+1])
+HFO_DEFENSE_UNUMS = (1, 2, 3, 4)                      # the goalie is unum 1, then defenseOrder
+
+# --- librcsc world model ---------------------------------------------------------------------------
+# SelfObject::updateBallInfo: kickable when the ball is within kickable_area - 0.055 (ball seen
+# this cycle, as under fullstate)
+KICKABLE_BUFFER = 0.055
+SELF_KICKABLE_AREA = KICKABLE_AREA - KICKABLE_BUFFER  # 1.03
+
+# --- the default player type's derived values (librcsc PlayerType::initAdditionalParams) -----------
+REAL_SPEED_MAX = min(MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX / (1.0 - PLAYER_DECAY), PLAYER_SPEED_MAX)
+
+
+def _dash_distance_table():
+    """Distance run after 1..50 full-power dashes from rest (PlayerType::initAdditionalParams).
+
+    The stamina model only matters if stamina runs out within 50 dashes, which it never
+    does from a full 8,000, so it is not simulated here.
+    """
+    out = []
+    speed = 0.0
+    reach = 0.0
+    accel = MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX
+    cycles_to_max = -1
+    for counter in range(1, 51):
+        if speed + accel > PLAYER_SPEED_MAX:
+            accel = PLAYER_SPEED_MAX - speed
+        speed += accel
+        reach += speed
+        out.append(reach)
+        if cycles_to_max < 0 and speed >= REAL_SPEED_MAX - 0.01:
+            cycles_to_max = counter
+        speed *= PLAYER_DECAY
+    return np.array(out), cycles_to_max
+
+
+DASH_DISTANCE_TABLE, CYCLES_TO_REACH_MAX_SPEED = _dash_distance_table()
+DASH_DISTANCE_TABLE.setflags(write=False)
+
+# --- this project's choices (not server parameters) ------------------------------------------------
+MAX_PLAYERS = 11                  # slots per field: offense first, then defense

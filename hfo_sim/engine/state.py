@@ -1,0 +1,127 @@
+"""The state of a batch of HFO fields: numpy record arrays that the kernels read and write in place.
+
+A batch holds ``B`` independent fields. Every field has ``n_slots`` player slots,
+offense first (the server's LEFT side, attacking x = +52.5), then defense (RIGHT;
+the goalie, if any, is the first defense slot), one ball and one game record.
+
+- ``players[b, k]`` (:data:`PLAYER`): position (m), velocity (m/cycle), the
+  acceleration pushed by this cycle's commands (m/cycle^2), body direction (degrees,
+  [-180, 180)), stamina, effort, recovery, stamina capacity, identity (side +1/-1,
+  uniform number, goalie), the catch ban (cycles), this cycle's collision flags,
+  the body command chosen for this cycle (``cmd``, ``cmd_a``, ``cmd_b``: see
+  :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles.
+- ``ball[b]`` (:data:`BALL`): position, velocity, pushed acceleration, collision flag.
+- ``game[b]`` (:data:`GAME`): the trial (server time since the trial began, status,
+  the referee's memory), the settings (frames per trial, untouched time, noise on or
+  off) and the field's own random stream (xoshiro256** state, :mod:`hfo_sim.engine.rng`).
+
+Inside numba kernels one field is a :data:`Field` (views into the batch arrays), so
+a behaviour reads ``f.pl[k].x`` and writes ``f.pl[k].cmd``.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+from hfo_sim.engine import params as P
+
+# body commands (one per player per cycle, as the server allows)
+CMD_NONE = 0
+CMD_DASH = 1      # cmd_a: power (-100..100), cmd_b: direction relative to the body (deg)
+CMD_TURN = 2      # cmd_a: moment (deg, -180..180)
+CMD_KICK = 3      # cmd_a: power (0..100), cmd_b: direction relative to the body (deg)
+CMD_CATCH = 4     # cmd_a: direction relative to the body (deg)
+
+SIDE_OFFENSE = 1  # rcssserver LEFT
+SIDE_DEFENSE = -1  # rcssserver RIGHT
+
+PLAYER = np.dtype([
+    ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"), ("ax", "f8"), ("ay", "f8"),
+    ("body", "f8"),
+    ("stamina", "f8"), ("effort", "f8"), ("recovery", "f8"), ("capacity", "f8"),
+    ("side", "i1"), ("unum", "i1"), ("goalie", "b1"), ("enabled", "b1"),
+    ("catch_ban", "i2"),
+    ("collided", "b1"), ("collided_ball", "b1"), ("collided_post", "b1"),
+    ("col_x", "f8"), ("col_y", "f8"), ("col_n", "i2"),   # scratch of Stadium::collisions
+    ("cmd", "i1"), ("cmd_a", "f8"), ("cmd_b", "f8"),
+    ("kicked", "b1"),           # a kick command of this player took effect this cycle
+    ("action", "i1"),           # the high-level action played this cycle (hfo_sim Action), -1 none
+    # --- what behaviours keep between cycles -------------------------------------------------
+    # agent2d's ShootGenerator keeps its course list between calls; Agent::doSmartKick reads its
+    # first element even when a call found no course (see hfo_sim/engine/offense/shoot.py)
+    ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
+    # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
+    ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
+], align=True)
+
+BALL = np.dtype([
+    ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"), ("ax", "f8"), ("ay", "f8"),
+    ("collided", "b1"),
+], align=True)
+
+GAME = np.dtype([
+    ("time", "i4"),             # server cycles since the trial began (the HFO log's duration)
+    ("status", "i1"),           # hfo_sim Status
+    ("n_off", "i1"), ("n_def", "i1"),
+    ("frames_per_trial", "i4"), ("untouched_time", "i4"),
+    ("offense_on_ball", "i1"),  # HFO's hfo_offense_on_ball: 0 off, k > 0 the k-th attacker, -1 a random one
+    ("noise", "f8"),            # 1.0: the server's noise (ball_rand, player_rand, kick_rand); 0.0: none
+    # HFORef's memory
+    ("prev_bx", "f8"), ("prev_by", "f8"),
+    ("untouched", "i4"), ("take_time", "i4"),
+    ("holder_side", "i1"), ("holder_unum", "i1"),
+    # the field's random stream
+    ("rng", "u8", (4,)),
+    # tallies of the trial
+    ("kicks", "i4"),
+], align=True)
+
+#: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records.
+Field = namedtuple("Field", ["pl", "ball", "game"])
+
+
+class Batch:
+    """``B`` fields of ``n_off`` attackers and ``n_def`` defenders (the first defender is the goalie).
+
+    Arrays: ``players`` (B, n_off + n_def) of :data:`PLAYER`, ``ball`` (B,) of
+    :data:`BALL`, ``game`` (B,) of :data:`GAME`. Construction only allocates and sets
+    identities; :func:`hfo_sim.engine.referee.reset_field` starts a trial.
+    """
+
+    def __init__(self, n_fields: int, n_off: int, n_def: int, frames_per_trial: int = 200,
+                 untouched_time: int = 100, noise: bool = True, offense_on_ball: int = 0):
+        n = n_off + n_def
+        self.n_fields = n_fields
+        self.n_off = n_off
+        self.n_def = n_def
+        self.players = np.zeros((n_fields, n), dtype=PLAYER)
+        self.ball = np.zeros(n_fields, dtype=BALL)
+        self.game = np.zeros(n_fields, dtype=GAME)
+        pl = self.players
+        for k in range(n):
+            if k < n_off:
+                pl["side"][:, k] = SIDE_OFFENSE
+                pl["unum"][:, k] = P.HFO_OFFENSE_UNUMS[k]
+            else:
+                pl["side"][:, k] = SIDE_DEFENSE
+                pl["unum"][:, k] = P.HFO_DEFENSE_UNUMS[k - n_off]
+                pl["goalie"][:, k] = k == n_off
+        pl["enabled"] = True
+        pl["action"] = -1
+        pl["stamina"] = P.STAMINA_MAX
+        pl["effort"] = P.EFFORT_MAX
+        pl["recovery"] = 1.0
+        pl["capacity"] = P.STAMINA_CAPACITY
+        g = self.game
+        g["n_off"] = n_off
+        g["n_def"] = n_def
+        g["frames_per_trial"] = frames_per_trial
+        g["untouched_time"] = untouched_time
+        g["noise"] = 1.0 if noise else 0.0
+        g["offense_on_ball"] = offense_on_ball
+
+    def field(self, b: int) -> Field:
+        """The Python view of field b (records are views: writes go to the batch)."""
+        return Field(self.players[b], self.ball[b], self.game[b])

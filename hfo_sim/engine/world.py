@@ -1,0 +1,173 @@
+"""What an agent knows and the body commands it sends, as librcsc's ``WorldModel`` and ``PlayerAgent`` give them.
+
+HFO runs the players with ``fullstate`` on, so every agent knows every position,
+velocity and body direction exactly; the world model here reads the field's arrays
+directly. The command helpers follow librcsc's ``ActionEffector::setDash``,
+``setTurn``, ``setKick`` and ``setCatch`` (``rcsc/player/action_effector.cpp``):
+they normalise the arguments the way the agent library does before the server sees
+them (a turn command asks for the body turn *after* inertia; a catch aims along the
+diagonal of the catch area). A later command in the same cycle replaces an earlier
+one, as in librcsc.
+
+Units: metres, m/cycle, degrees; slot indices ``k`` into ``f.pl``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from hfo_sim.engine import params as P
+from hfo_sim.engine.geom import RAD2DEG, atan2_deg, normalize_angle
+from hfo_sim.engine.player_type import dash_dir_rate, kick_rate, normalize_accel
+from hfo_sim.engine.state import CMD_CATCH, CMD_DASH, CMD_KICK, CMD_TURN
+
+_CATCH_DIAGONAL = math.atan2(0.5 * P.CATCH_AREA_WIDTH, P.CATCH_AREA_LENGTH) * RAD2DEG   # 22.6 deg
+
+
+# --------------------------------------------------------------------------- queries
+
+@njit(cache=True)
+def ball_dist_from(f, k):
+    """Distance (m) from player k to the ball, centre to centre (WorldModel ball().distFromSelf())."""
+    p = f.pl[k]
+    return math.sqrt((f.ball.x - p.x) ** 2 + (f.ball.y - p.y) ** 2)
+
+
+@njit(cache=True)
+def ball_angle_from(f, k):
+    """Global direction (deg) from player k to the ball (ball().angleFromSelf())."""
+    p = f.pl[k]
+    return atan2_deg(f.ball.y - p.y, f.ball.x - p.x)
+
+
+@njit(cache=True)
+def is_kickable(f, k):
+    """SelfObject::isKickable under fullstate: the ball within kickable_area - 0.055 = 1.03 m."""
+    return ball_dist_from(f, k) <= P.SELF_KICKABLE_AREA
+
+
+@njit(cache=True)
+def self_kick_rate(f, k):
+    """SelfObject::kickRate: the kick power rate of player k for the ball where it is (0 when out of reach)."""
+    d = ball_dist_from(f, k)
+    if d > P.KICKABLE_AREA:
+        return 0.0
+    return kick_rate(d, normalize_angle(ball_angle_from(f, k) - f.pl[k].body))
+
+
+@njit(cache=True)
+def speed_of(p):
+    """|velocity| of a player or ball record (m/cycle)."""
+    return math.sqrt(p.vx * p.vx + p.vy * p.vy)
+
+
+@njit(cache=True)
+def is_opponent(f, k, j):
+    """Whether slot j plays against slot k."""
+    return f.pl[j].enabled and f.pl[j].side != f.pl[k].side
+
+
+@njit(cache=True)
+def is_teammate(f, k, j):
+    """Whether slot j (not k itself) plays with slot k."""
+    return j != k and f.pl[j].enabled and f.pl[j].side == f.pl[k].side
+
+
+@njit(cache=True)
+def opponent_goalie(f, k):
+    """Slot of the goalie of k's opponents (WorldModel::getOpponentGoalie), -1 if none."""
+    for j in range(f.pl.shape[0]):
+        if is_opponent(f, k, j) and f.pl[j].goalie:
+            return j
+    return -1
+
+
+@njit(cache=True)
+def sorted_from(f, k, x, y, opponents, out):
+    """Fill ``out`` with the slots of k's opponents (or teammates, not k) sorted by distance from (x, y).
+
+    Returns how many were written (WorldModel opponentsFromSelf / teammatesFromBall ...:
+    pass the player's or the ball's position).
+    """
+    n = 0
+    for j in range(f.pl.shape[0]):
+        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)):
+            d = (f.pl[j].x - x) ** 2 + (f.pl[j].y - y) ** 2
+            i = n
+            while i > 0 and (f.pl[out[i - 1]].x - x) ** 2 + (f.pl[out[i - 1]].y - y) ** 2 > d:
+                out[i] = out[i - 1]
+                i -= 1
+            out[i] = j
+            n += 1
+    return n
+
+
+# --------------------------------------------------------------------------- commands
+
+@njit(cache=True)
+def command_dash(f, k, power, rel_dir):
+    """PlayerAgent::doDash(power, dir) through ActionEffector::setDash (normalise, 45-degree steps, conserve)."""
+    p = f.pl[k]
+    power = min(max(power, P.MIN_DASH_POWER), P.MAX_DASH_POWER)
+    rel_dir = min(max(rel_dir, P.MIN_DASH_ANGLE), P.MAX_DASH_ANGLE)
+    rel_dir = P.DASH_ANGLE_STEP * round(rel_dir / P.DASH_ANGLE_STEP)
+    # conserve_dash_power
+    back = power < 0.0
+    required = power * -2.0 if back else power
+    available = p.stamina + P.EXTRA_STAMINA
+    if available < required:
+        power = available * (-0.5 if back else 1.0)
+    dir_rate = dash_dir_rate(rel_dir)
+    rate = p.effort * P.DASH_POWER_RATE
+    accel_mag = abs(power * dir_rate * rate)
+    accel_angle = p.body + rel_dir + (180.0 if back else 0.0)
+    accel_mag, _ = normalize_accel(p.vx, p.vy, accel_angle, accel_mag)
+    power = accel_mag / rate / dir_rate
+    if back:
+        power = -power
+    power = min(max(power, P.MIN_DASH_POWER), P.MAX_DASH_POWER)
+    p.cmd = CMD_DASH
+    p.cmd_a = round(power * 1000.0) * 0.001
+    p.cmd_b = rel_dir
+
+
+@njit(cache=True)
+def command_turn(f, k, moment):
+    """PlayerAgent::doTurn(moment): ask for a body turn of ``moment`` deg after inertia (clipped to what one turn gives)."""
+    p = f.pl[k]
+    cm = normalize_angle(moment) * (1.0 + speed_of(p) * P.INERTIA_MOMENT)
+    cm = min(max(cm, P.MIN_MOMENT), P.MAX_MOMENT)
+    p.cmd = CMD_TURN
+    p.cmd_a = round(cm * 1000.0) * 0.001
+    p.cmd_b = 0.0
+
+
+@njit(cache=True)
+def command_kick(f, k, power, rel_dir):
+    """PlayerAgent::doKick(power, dir): power clipped to [0, 100], direction relative to the body (deg)."""
+    p = f.pl[k]
+    power = min(max(power, 0.0), P.MAX_POWER)
+    p.cmd = CMD_KICK
+    p.cmd_a = round(power * 1000.0) * 0.001
+    p.cmd_b = normalize_angle(rel_dir)
+
+
+@njit(cache=True)
+def command_catch(f, k):
+    """PlayerAgent::doCatch(): catch along the diagonal of the catch area, toward the ball."""
+    p = f.pl[k]
+    p.cmd = CMD_CATCH
+    p.cmd_a = normalize_angle(ball_angle_from(f, k) - p.body + _CATCH_DIAGONAL)
+    p.cmd_b = 0.0
+
+
+@njit(cache=True)
+def command_kick_accel(f, k, ax, ay):
+    """A kick giving the ball the acceleration (ax, ay) (m/cycle^2): power = |a| / kick rate, toward a."""
+    rate = self_kick_rate(f, k)
+    if rate <= 0.0:
+        return False
+    command_kick(f, k, math.sqrt(ax * ax + ay * ay) / rate, atan2_deg(ay, ax) - f.pl[k].body)
+    return True
