@@ -98,8 +98,19 @@ HFO_OFFSETS = ((-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2), (-2, -2), (-
 HFO_OFFSET_SCALE = 0.1 * 2.0 * PITCH_HALF_LENGTH      # .1 * pitch_length = 10.5
 HFO_CLAMP_X = (-0.1, PITCH_HALF_LENGTH)
 HFO_CLAMP_Y = 0.4 * 2.0 * PITCH_HALF_WIDTH            # .4 * pitch_width = 27.2
-HFO_OFFENSE_UNUMS = (7, 8, 9, 10)                     # bin/Trainer.py: sorted(offenseOrder[1:n+1])
-HFO_DEFENSE_UNUMS = (1, 2, 3, 4)                      # the goalie is unum 1, then defenseOrder
+# bin/Trainer.py: offenseOrder = [1] + [11, 7, 8, 9, 10, 6, 3, 2, 4, 5]; n agents take sorted(order[1:n+1])
+HFO_OFFENSE_ORDER = (11, 7, 8, 9, 10, 6, 3, 2, 4, 5)
+HFO_DEFENSE_ORDER = (1, 2, 3, 4, 5, 6, 7, 8, 11, 9, 10)   # the goalie is unum 1; defense takes sorted(order[:n])
+
+
+def offense_unums(n: int) -> tuple:
+    """Uniform numbers of n HFO attackers, in slot order: 1 -> (11,), 3 -> (7, 8, 11)."""
+    return tuple(sorted(HFO_OFFENSE_ORDER[:n]))
+
+
+def defense_unums(n: int) -> tuple:
+    """Uniform numbers of n HFO defenders, in slot order, the goalie (1) first."""
+    return tuple(sorted(HFO_DEFENSE_ORDER[:n]))
 
 # --- librcsc world model ---------------------------------------------------------------------------
 # SelfObject::updateBallInfo: kickable when the ball is within kickable_area - 0.055 (ball seen

@@ -100,14 +100,16 @@ class Batch:
         self.ball = np.zeros(n_fields, dtype=BALL)
         self.game = np.zeros(n_fields, dtype=GAME)
         pl = self.players
+        off = P.offense_unums(n_off)
+        dfn = P.defense_unums(n_def)
         for k in range(n):
             if k < n_off:
                 pl["side"][:, k] = SIDE_OFFENSE
-                pl["unum"][:, k] = P.HFO_OFFENSE_UNUMS[k]
+                pl["unum"][:, k] = off[k]
             else:
                 pl["side"][:, k] = SIDE_DEFENSE
-                pl["unum"][:, k] = P.HFO_DEFENSE_UNUMS[k - n_off]
-                pl["goalie"][:, k] = k == n_off
+                pl["unum"][:, k] = dfn[k - n_off]
+                pl["goalie"][:, k] = dfn[k - n_off] == 1
         pl["enabled"] = True
         pl["action"] = -1
         pl["stamina"] = P.STAMINA_MAX
