@@ -54,6 +54,10 @@ PLAYER = np.dtype([
     ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
     # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
     ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
+    # librcsc WorldModel's line estimates, smoothed with last cycle's value (updateOurDefenseLine,
+    # updateTheirDefenseLine = offsideLineX in PlayOn), and agent2d Strategy::get_normal_dash_power's
+    # static recover mode: per agent process in HFO, so kept across trials (see engine/strategy.py)
+    ("our_defense_line_x", "f8"), ("their_defense_line_x", "f8"), ("recover_mode", "b1"),
 ], align=True)
 
 BALL = np.dtype([
