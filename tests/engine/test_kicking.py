@@ -291,9 +291,9 @@ def test_planned_sub_targets_never_touch_the_kicker():
         assert n >= 1
         multi += n > 1
         assert not _play_plan(b, f, pos, n - 1)
-        _play_plan_release = world.command_kick_accel(f, 0, (pos[n - 1, 0] - b.ball[0]["x"]) - b.ball[0]["vx"],
-                                                      (pos[n - 1, 1] - b.ball[0]["y"]) - b.ball[0]["vy"])
-        assert _play_plan_release
+        kicked = world.command_kick_accel(f, 0, (pos[n - 1, 0] - b.ball[0]["x"]) - b.ball[0]["vx"],
+                                         (pos[n - 1, 1] - b.ball[0]["y"]) - b.ball[0]["vy"])
+        assert kicked
         server.server_cycle(f)
         if b.players[0, 0]["collided_ball"]:
             released_into_body += 1
