@@ -127,7 +127,7 @@ SCORE_KICK_MISS = 30.0
 # server_param / player_type messages arrive, and later inserts (std::map::insert) do not
 # replace it. So the agent's own type has kick_rand 0.0 (and player_speed_max 1.2,
 # extra_stamina 0.0), whatever the server says. Checked against librcsc built as HFO pins it.
-AGENT_KICK_RAND = 0.0
+AGENT_KICK_RAND = P.AGENT_KICK_RAND
 
 _PLAYER_MAX_ACCEL = P.MAX_DASH_POWER * P.DASH_POWER_RATE * P.EFFORT_MAX   # 0.6
 _COLLIDE_DIST2 = (P.PLAYER_SIZE + P.BALL_SIZE) ** 2

@@ -126,8 +126,18 @@ def defense_unums(n: int) -> tuple:
 KICKABLE_BUFFER = 0.055
 SELF_KICKABLE_AREA = KICKABLE_AREA - KICKABLE_BUFFER  # 1.03
 
+# --- the agents' own model of the default player type ----------------------------------------------
+# librcsc builds player type 0 from its compiled-in defaults when the agent starts (SelfObject's
+# constructor calls PlayerTypeSet::i(), rcsc/player/self_object.cpp); the server's player_type 0 message
+# later cannot replace it (PlayerTypeSet::insert is std::map::insert, rcsc/common/player_type.cpp). So
+# every HFO agent predicts every player with librcsc's defaults (rcsc/common/server_param.cpp), which
+# differ from the server's in three values:
+AGENT_PLAYER_SPEED_MAX = 1.2      # ServerParam::DEFAULT_PLAYER_SPEED_MAX (the server: 1.05)
+AGENT_EXTRA_STAMINA = 0.0         # DEFAULT_EXTRA_STAMINA (the server: 50)
+AGENT_KICK_RAND = 0.0             # DEFAULT_KICK_RAND (the server: 0.1)
+
 # --- the default player type's derived values (librcsc PlayerType::initAdditionalParams) -----------
-REAL_SPEED_MAX = min(MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX / (1.0 - PLAYER_DECAY), PLAYER_SPEED_MAX)
+REAL_SPEED_MAX = min(MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX / (1.0 - PLAYER_DECAY), AGENT_PLAYER_SPEED_MAX)
 
 
 def _dash_distance_table():
@@ -142,8 +152,8 @@ def _dash_distance_table():
     accel = MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX
     cycles_to_max = -1
     for counter in range(1, 51):
-        if speed + accel > PLAYER_SPEED_MAX:
-            accel = PLAYER_SPEED_MAX - speed
+        if speed + accel > AGENT_PLAYER_SPEED_MAX:
+            accel = AGENT_PLAYER_SPEED_MAX - speed
         speed += accel
         reach += speed
         out.append(reach)

@@ -2,7 +2,9 @@
 
 Ports of ``rcsc/common/player_type.cpp`` / ``player_type.h`` (PlayerType) and
 ``rcsc/common/stamina_model.cpp`` (StaminaModel) for the one player type every HFO
-player has. Units: metres, cycles, m/cycle, degrees, dash power -100..100.
+player has, with the values the agents believe (``params.AGENT_*``: a top speed of
+1.2 and no extra stamina, librcsc's compiled-in defaults). Units: metres, cycles,
+m/cycle, degrees, dash power -100..100.
 """
 
 from __future__ import annotations
@@ -82,13 +84,13 @@ def dash_dir_rate(direction):
 @njit(cache=True)
 def final_speed(dash_power, effort):
     """PlayerType::finalSpeed: the speed repeated dashes of ``dash_power`` converge to."""
-    return min(P.PLAYER_SPEED_MAX, abs(dash_power) * P.DASH_POWER_RATE * effort / (1.0 - P.PLAYER_DECAY))
+    return min(P.AGENT_PLAYER_SPEED_MAX, abs(dash_power) * P.DASH_POWER_RATE * effort / (1.0 - P.PLAYER_DECAY))
 
 
 @njit(cache=True)
 def dash_power_to_keep_max_speed(effort):
     """PlayerType::getDashPowerToKeepMaxSpeed."""
-    required = P.PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY) / (effort * P.DASH_POWER_RATE)
+    required = P.AGENT_PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY) / (effort * P.DASH_POWER_RATE)
     return min(required, P.MAX_DASH_POWER)
 
 
@@ -121,12 +123,12 @@ def normalize_accel(vx, vy, accel_angle, accel_mag):
     a = accel_angle * math.pi / 180.0
     mx = vx + accel_mag * math.cos(a)
     my = vy + accel_mag * math.sin(a)
-    if mx * mx + my * my > P.PLAYER_SPEED_MAX * P.PLAYER_SPEED_MAX + 0.0001:
+    if mx * mx + my * my > P.AGENT_PLAYER_SPEED_MAX * P.AGENT_PLAYER_SPEED_MAX + 0.0001:
         c = math.cos(-a)
         s = math.sin(-a)
         rx = c * vx - s * vy
         ry = s * vx + c * vy
-        max_dash_x = math.sqrt(P.PLAYER_SPEED_MAX * P.PLAYER_SPEED_MAX - ry * ry)
+        max_dash_x = math.sqrt(P.AGENT_PLAYER_SPEED_MAX * P.AGENT_PLAYER_SPEED_MAX - ry * ry)
         return max_dash_x - rx, True
     return accel_mag, False
 
@@ -136,8 +138,8 @@ def cycles_to_reach_max_speed(dash_power):
     """PlayerType::cyclesToReachMaxSpeed(dash_power)."""
     accel = abs(dash_power) * P.DASH_POWER_RATE * P.EFFORT_MAX
     speed_max = accel / (1.0 - P.PLAYER_DECAY)
-    if speed_max > P.PLAYER_SPEED_MAX:
-        speed_max = P.PLAYER_SPEED_MAX
+    if speed_max > P.AGENT_PLAYER_SPEED_MAX:
+        speed_max = P.AGENT_PLAYER_SPEED_MAX
     decn = 1.0 - (speed_max - 0.01) * (1.0 - P.PLAYER_DECAY) / accel
     return int(math.ceil(math.log(decn) / math.log(P.PLAYER_DECAY)))
 
@@ -182,7 +184,7 @@ def safety_dash_power(stamina, capacity, dash_power):
     """StaminaModel::getSafetyDashPower: ``dash_power`` reduced so stamina stays above the recovery threshold."""
     normalized = min(max(dash_power, P.MIN_DASH_POWER), P.MAX_DASH_POWER)
     required = normalized if normalized > 0.0 else normalized * -2.0
-    threshold = -P.EXTRA_STAMINA if capacity <= 1.0e-5 else P.RECOVER_DEC_THR * P.STAMINA_MAX + 1.0
+    threshold = -P.AGENT_EXTRA_STAMINA if capacity <= 1.0e-5 else P.RECOVER_DEC_THR * P.STAMINA_MAX + 1.0
     available = max(0.0, stamina - threshold)
     result = min(required, available)
     if normalized < 0.0:

@@ -116,7 +116,7 @@ def command_dash(f, k, power, rel_dir):
     # conserve_dash_power
     back = power < 0.0
     required = power * -2.0 if back else power
-    available = p.stamina + P.EXTRA_STAMINA
+    available = p.stamina + P.AGENT_EXTRA_STAMINA
     if available < required:
         power = available * (-0.5 if back else 1.0)
     dir_rate = dash_dir_rate(rel_dir)
