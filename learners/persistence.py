@@ -23,7 +23,7 @@ import os
 
 import numpy as np
 
-__all__ = ["save_agent", "load_agent", "FORMAT", "VERSION"]
+__all__ = ["save_agent", "load_agent", "read_npz", "FORMAT", "VERSION"]
 
 FORMAT = "hfo_sim.learners.agent"
 VERSION = 1
@@ -97,8 +97,33 @@ def save_agent(agent, path) -> str:
     return path
 
 
+def read_npz(path, what: str = ".npz file") -> dict[str, np.ndarray]:
+    """Every entry of the ``.npz`` archive at ``path``, read with ``allow_pickle=False``.
+
+    Raises ValueError naming the file and saying it is not a ``what`` when it is missing, is
+    not a zip archive of arrays, or holds object (pickled) arrays, which are never loaded;
+    numpy's own hint about ``allow_pickle`` is never relayed.
+    """
+    import zipfile
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    if not zipfile.is_zipfile(path):
+        raise ValueError(f"{path}: not a {what} (not an .npz archive)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except ValueError as exc:
+        if "pickle" in str(exc) or "Object arrays" in str(exc):
+            raise ValueError(f"{path}: not a {what} (it holds object arrays, which are never loaded)") from None
+        raise ValueError(f"{path}: not a readable {what} ({' '.join(str(exc).split())})") from None
+    except (OSError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise ValueError(f"{path}: not a readable {what} ({type(exc).__name__}: {exc})") from None
+
+
 def _field(z, name: str, path: str):
-    if name not in z.files:
+    if name not in z:
         raise ValueError(f"{path}: missing field {name!r} (not a complete {FORMAT} v{VERSION} file)")
     return z[name]
 
@@ -113,56 +138,52 @@ def load_agent(path, rng: np.random.Generator | None = None):
     from .representation import make_representation
 
     path = os.fspath(path)
+    z = read_npz(path, f"{FORMAT} file")
+    fmt = str(_field(z, "format", path))
+    if fmt != FORMAT:
+        raise ValueError(f"{path}: format {fmt!r} is not {FORMAT!r}")
+    version = int(_field(z, "version", path))
+    if version != VERSION:
+        raise ValueError(f"{path}: version {version} is not supported (expected {VERSION})")
+    algorithm = str(_field(z, "algorithm", path))
+    classes = {SarsaLambda.algorithm: SarsaLambda, QLambda.algorithm: QLambda}
+    if algorithm not in classes:
+        raise ValueError(f"{path}: algorithm {algorithm!r} is not one of {sorted(classes)}")
+    n_actions = int(_field(z, "n_actions", path))
+    params = json.loads(str(_field(z, "params", path)))
+    rep = make_representation(json.loads(str(_field(z, "representation", path))))
+    if rng is None:
+        state = _from_jsonable(json.loads(str(_field(z, "rng_state", path))))
+        name = state.get("bit_generator")
+        bitgen_cls = getattr(np.random, str(name), None)
+        if bitgen_cls is None or not isinstance(bitgen_cls, type) or not issubclass(bitgen_cls, np.random.BitGenerator):
+            raise ValueError(f"{path}: unknown bit generator {name!r} in rng_state")
+        bitgen = bitgen_cls()
+        bitgen.state = state
+        rng = np.random.Generator(bitgen)
     try:
-        z = np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"{path}: cannot read as .npz ({exc})") from None
-    with z:
-        fmt = str(_field(z, "format", path))
-        if fmt != FORMAT:
-            raise ValueError(f"{path}: format {fmt!r} is not {FORMAT!r}")
-        version = int(_field(z, "version", path))
-        if version != VERSION:
-            raise ValueError(f"{path}: version {version} is not supported (expected {VERSION})")
-        algorithm = str(_field(z, "algorithm", path))
-        classes = {SarsaLambda.algorithm: SarsaLambda, QLambda.algorithm: QLambda}
-        if algorithm not in classes:
-            raise ValueError(f"{path}: algorithm {algorithm!r} is not one of {sorted(classes)}")
-        n_actions = int(_field(z, "n_actions", path))
-        params = json.loads(str(_field(z, "params", path)))
-        rep = make_representation(json.loads(str(_field(z, "representation", path))))
-        if rng is None:
-            state = _from_jsonable(json.loads(str(_field(z, "rng_state", path))))
-            name = state.get("bit_generator")
-            bitgen_cls = getattr(np.random, str(name), None)
-            if bitgen_cls is None or not isinstance(bitgen_cls, type) or not issubclass(bitgen_cls, np.random.BitGenerator):
-                raise ValueError(f"{path}: unknown bit generator {name!r} in rng_state")
-            bitgen = bitgen_cls()
-            bitgen.state = state
-            rng = np.random.Generator(bitgen)
-        try:
-            agent = classes[algorithm](n_actions, rep, rng=rng, **params)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{path}: bad saved parameters ({exc})") from None
-        if agent.linear:
-            w = _field(z, "weights", path)
-            if w.shape != agent.weights.shape:
-                raise ValueError(f"{path}: weights shape {w.shape} does not match {agent.weights.shape}")
-            agent.weights[...] = w
-            agent._qc_state = None
-        else:
-            keys = _unpack_keys(int(_field(z, "q_keys_kind", path)), _field(z, "q_keys_len", path),
-                                _field(z, "q_keys_data", path))
-            rows = _field(z, "q_rows", path)
-            if rows.shape != (len(keys), n_actions):
-                raise ValueError(f"{path}: q_rows shape {rows.shape} does not match ({len(keys)}, {n_actions})")
-            agent.table.update(zip(keys, rows.tolist()))
-        mkeys = _unpack_keys(int(_field(z, "m_keys_kind", path)), _field(z, "m_keys_len", path),
-                             _field(z, "m_keys_data", path))
-        mrows = _field(z, "m_rows", path)
-        if mrows.shape != (len(mkeys), n_actions):
-            raise ValueError(f"{path}: m_rows shape {mrows.shape} does not match ({len(mkeys)}, {n_actions})")
-        for k, row in zip(mkeys, mrows.tolist()):
-            agent._m[k] = row
-            agent._n[k] = sum(row)
+        agent = classes[algorithm](n_actions, rep, rng=rng, **params)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: bad saved parameters ({exc})") from None
+    if agent.linear:
+        w = _field(z, "weights", path)
+        if w.shape != agent.weights.shape:
+            raise ValueError(f"{path}: weights shape {w.shape} does not match {agent.weights.shape}")
+        agent.weights[...] = w
+        agent._qc_state = None
+    else:
+        keys = _unpack_keys(int(_field(z, "q_keys_kind", path)), _field(z, "q_keys_len", path),
+                            _field(z, "q_keys_data", path))
+        rows = _field(z, "q_rows", path)
+        if rows.shape != (len(keys), n_actions):
+            raise ValueError(f"{path}: q_rows shape {rows.shape} does not match ({len(keys)}, {n_actions})")
+        agent.table.update(zip(keys, rows.tolist()))
+    mkeys = _unpack_keys(int(_field(z, "m_keys_kind", path)), _field(z, "m_keys_len", path),
+                         _field(z, "m_keys_data", path))
+    mrows = _field(z, "m_rows", path)
+    if mrows.shape != (len(mkeys), n_actions):
+        raise ValueError(f"{path}: m_rows shape {mrows.shape} does not match ({len(mkeys)}, {n_actions})")
+    for k, row in zip(mkeys, mrows.tolist()):
+        agent._m[k] = row
+        agent._n[k] = sum(row)
     return agent

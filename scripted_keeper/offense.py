@@ -122,7 +122,8 @@ def load_team_offense(path) -> TeamOffense:
     try:
         agents, meta = load_team(path)
     except (ValueError, OSError, KeyError, TypeError) as exc:
-        raise OffenseError(f"offense team file {str(path)!r} cannot be loaded: {exc}") from None
+        reason = str(exc).removeprefix(f"{path}: ")
+        raise OffenseError(f"offense team file {str(path)!r} cannot be used: {reason}") from None
     domain = (meta.get("config") or {}).get("domain", "hfo") if isinstance(meta, dict) else "hfo"
     if domain != "hfo":
         raise OffenseError(f"offense team file {str(path)!r} was trained on {domain!r}; the keeper harness "

@@ -326,8 +326,9 @@ def test_load_errors(tmp_path):
     with pytest.raises(ValueError, match="missing field 'q_rows'"):
         load_agent(tmp_path / "m.npz")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
-    with pytest.raises(ValueError, match="cannot read"):
+    with pytest.raises(ValueError, match="not an .npz archive") as err:
         load_agent(tmp_path / "junk.npz")
+    assert "pickle" not in str(err.value)
     np.savez(tmp_path / "p.npz", **dict(fields, params=np.array('{"alpha": 7}')))
     with pytest.raises(ValueError, match="bad saved parameters"):
         load_agent(tmp_path / "p.npz")

@@ -41,12 +41,31 @@ def failure_path(root: Path, config_id: str, run: int) -> Path:
     return Path(root) / "failed" / config_id / f"run_{run:04d}.txt"
 
 
+def current_umask() -> int:
+    """The process's file-mode creation mask (read without changing it, where the OS allows)."""
+    try:
+        with open("/proc/self/status") as f:          # Linux: no window in which the mask is changed
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except OSError:
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and a rename (never half-written)."""
+    """Write ``data`` to ``path`` through a temporary file and a rename (never half-written).
+
+    The file gets the mode an ordinary ``open(path, "w")`` would give (0666 less the umask),
+    not the 0600 of a private temporary file.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
@@ -60,6 +79,19 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
+
+
+def write_csv(path: Path, header: list[str], rows) -> Path:
+    """Write a CSV atomically: the header always (also without rows), LF line endings, UTF-8."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    atomic_write_text(path, buf.getvalue())
+    return Path(path)
 
 
 def write_run(path: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
@@ -79,12 +111,10 @@ def write_run(path: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
 
 def read_run(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     """Read a run file; raise ValueError naming the file if it is not a complete run file of this format."""
+    from learners.persistence import read_npz
+
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except Exception as exc:  # a truncated or foreign file
-        raise ValueError(f"{path}: not a readable run file ({exc})") from None
+    arrays = read_npz(path, "run file")
     if "meta" not in arrays:
         raise ValueError(f"{path}: not a run file (no 'meta' entry)")
     meta = json.loads(str(arrays.pop("meta")))
@@ -115,7 +145,14 @@ def read_manifest(root: Path) -> dict:
     p = Path(root) / "manifest.json"
     if not p.is_file():
         raise ValueError(f"{root}: no manifest.json; not a results folder of hfo_sim.train")
-    return json.loads(p.read_text())
+    try:
+        manifest = json.loads(p.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{p}: not a readable manifest ({type(exc).__name__}: {exc})") from None
+    if not isinstance(manifest, dict):
+        raise ValueError(f"{p}: not a manifest of hfo_sim.train (a JSON {type(manifest).__name__}, "
+                         "expected an object)")
+    return manifest
 
 
 def load_all(root: Path) -> list[tuple[dict, dict[str, np.ndarray]]]:
@@ -123,18 +160,18 @@ def load_all(root: Path) -> list[tuple[dict, dict[str, np.ndarray]]]:
     return [read_run(p) for p in finished_runs(root)]
 
 
-def write_tidy_csvs(root: Path) -> dict[str, Path]:
-    """Rebuild ``curves.csv``, ``budget.csv`` and ``events.csv`` from the run files (long format).
+def write_tidy_csvs(root: Path, dest: Path | None = None) -> dict[str, Path]:
+    """Rebuild ``curves.csv``, ``budget.csv`` and ``events.csv`` from the run files (long format),
+    into ``dest`` (default: the results folder ``root`` itself).
 
     curves.csv: config_id, method, budget, run, eval_point, episode, metric, value
     budget.csv: config_id, method, budget, run, eval_point, episode, agent, spent_ask, spent_give
     events.csv: config_id, method, budget, run, and the event columns
     """
-    import csv
-
     root = Path(root)
     runs = load_all(root)
-    out = {name: root / f"{name}.csv" for name in ("curves", "budget", "events")}
+    dest = root if dest is None else Path(dest)
+    out = {name: dest / f"{name}.csv" for name in ("curves", "budget", "events")}
     tables: dict[str, list[list]] = {"curves": [], "budget": [], "events": []}
     event_cols: list[str] = []
     for meta, a in runs:
@@ -159,10 +196,5 @@ def write_tidy_csvs(root: Path) -> dict[str, Path]:
         "events": ["config_id", "method", "budget", "run"] + event_cols,
     }
     for name, path in out.items():
-        tmp = path.with_name(f".{path.name}.tmp")
-        with open(tmp, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(headers[name])
-            w.writerows(tables[name])
-        os.replace(tmp, path)
+        write_csv(path, headers[name], tables[name])
     return out

@@ -39,27 +39,33 @@ def save_team(path, agents, meta: dict) -> Path:
 
 def load_team(path) -> tuple[list, dict]:
     """Read a team; raise ValueError naming the file and what is wrong."""
-    from learners.persistence import load_agent
+    from learners.persistence import load_agent, read_npz
 
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"{path}: no such team file")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            entries = {k: z[k] for k in z.files}
-    except Exception as exc:
-        raise ValueError(f"{path}: not a readable .npz team file ({exc})") from None
+    what = "team file saved by hfo_sim.train --save-agents"
+    entries = read_npz(path, what)
     if "team_meta" not in entries:
-        raise ValueError(f"{path}: not a team file (no 'team_meta'; write one with hfo_sim.train --save-agents)")
-    meta = json.loads(str(entries["team_meta"]))
-    if meta.get("format") != FORMAT:
-        raise ValueError(f"{path}: team format {meta.get('format')!r}, expected {FORMAT!r}")
+        raise ValueError(f"{path}: not a {what} (no 'team_meta')")
+    try:
+        meta = json.loads(str(entries["team_meta"]))
+        n_agents = int(meta["n_agents"])
+    except (ValueError, TypeError, KeyError) as exc:
+        raise ValueError(f"{path}: not a {what} (bad 'team_meta': {type(exc).__name__})") from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise ValueError(f"{path}: team format {meta.get('format') if isinstance(meta, dict) else None!r}, "
+                         f"expected {FORMAT!r}")
     agents = []
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(int(meta["n_agents"])):
+        for i in range(n_agents):
             if f"agent_{i}" not in entries:
-                raise ValueError(f"{path}: agent_{i} missing of {meta['n_agents']}")
+                raise ValueError(f"{path}: agent_{i} missing of {n_agents}")
             p = Path(tmp) / f"agent_{i}.npz"
             p.write_bytes(entries[f"agent_{i}"].tobytes())
-            agents.append(load_agent(p))
+            try:
+                agents.append(load_agent(p))
+            except ValueError as exc:     # name the team file, not the temporary one
+                raise ValueError(f"{path}: agent_{i} is not a saved learner "
+                                 f"({str(exc).replace(str(p) + ': ', '')})") from None
     return agents, meta
