@@ -75,7 +75,7 @@ from hfo_sim.constants import (
 )
 
 __all__ = ["APPLICATION_ID", "EPISODE_GAP", "EpisodeRecorder", "MODES", "SUCCESS_STATUSES",
-           "features_table", "recording_path", "sweep_recorder", "hfo_blueprint", "grid_blueprint"]
+           "env_recorder", "every_nth_evaluation", "features_table", "recording_path", "sweep_recorder", "hfo_blueprint", "grid_blueprint"]
 
 APPLICATION_ID = "hfo_sim"
 MODES = ("goals", "eval", "all")
@@ -87,7 +87,6 @@ EPISODE_GAP = 10                 # empty global cycles between two recorded epis
 KICK_SHOW_CYCLES = 5             # a kick arrow stays visible this many cycles
 FLUSH_CYCLES = 2_000             # recorded cycles batched before they are sent (and at close)
 SERIES_WINDOW = 200              # cycles of features / reward shown before the time cursor
-DEFAULT_BASE = Path("recordings")
 
 # Field drawing details absent from constants.py: rcssserver's field geometry
 # (goal area 5.5 m x 18.32 m, penalty spot 11 m, circle radius 9.15 m).
@@ -508,7 +507,10 @@ class EpisodeRecorder:
     episode), ``"eval"`` (only episodes begun with ``phase="eval"``) or ``"goals"``
     (only episodes ending in success: GOAL / CAPTURED / COVERED). labels: a mapping
     of labels shared by every episode (e.g. run, method, budget, config_id).
-    recording_id: the rerun recording id (default: a fresh UUID).
+    recording_id: the rerun recording id (default: a fresh UUID). select: an optional
+    predicate on an episode's labels (the recorder's and the episode's, merged); an episode
+    for which it is false installs nothing and is not recorded (e.g. every n-th evaluation).
+    ``replaced`` tells whether the file existed before (it is overwritten).
 
     Per episode: ``begin_episode(core, **labels)`` *before* ``core.reset(...)``,
     ``end_episode(core, status)`` after the episode; ``log_event(text)`` in between
@@ -516,7 +518,10 @@ class EpisodeRecorder:
     (also done when the recorder is garbage-collected or at interpreter exit).
     """
 
-    def __init__(self, path, mode: str = "all", labels: Mapping | None = None, recording_id: str | None = None):
+    def __init__(self, path, mode: str = "all", labels: Mapping | None = None, recording_id: str | None = None,
+                 select=None):
+        if select is not None and not callable(select):
+            raise TypeError(f"select must be a predicate on an episode's labels or None, got {type(select).__name__}")
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
         if not isinstance(path, (str, Path)):
@@ -526,7 +531,9 @@ class EpisodeRecorder:
         rr = _rr()
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.replaced = self.path.exists()      # an existing file is overwritten: callers may say so
         self.mode = mode
+        self.select = select
         self.labels = _check_labels(labels or {})
         self._rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
         self._rec.save(str(self.path))
@@ -575,7 +582,8 @@ class EpisodeRecorder:
         self._episode_labels = episode_labels
         self._events = []
         phase = self._episode_labels.get("phase", "")
-        if self.mode == "eval" and phase != "eval":
+        if (self.mode == "eval" and phase != "eval") or \
+                (self.select is not None and not self.select({**self.labels, **episode_labels})):
             self._buffering = False
             return
         self._buffering = True
@@ -906,21 +914,49 @@ def _track_for_kind(core) -> str:
 
 
 # ---------------------------------------------------------------------------------------------
-def recording_path(root, config_id: str, run: int, base=DEFAULT_BASE) -> Path:
-    """``<base>/<sweep folder name>/<config_id>/run_<run:04d>.rrd`` (base relative to the current directory)."""
-    return Path(base) / Path(root).name / str(config_id) / f"run_{int(run):04d}.rrd"
+def env_recorder(record, record_mode: str, labels: dict):
+    """The recorder of an environment's ``record=``/``record_mode=`` arguments: None without ``record``,
+    else an :class:`EpisodeRecorder` writing every episode (``"all"``) or only the successes (``"goals"``)."""
+    if record_mode not in ("all", "goals"):
+        raise ValueError(f"record_mode must be 'all' or 'goals', got {record_mode!r}")
+    if record is None:
+        return None
+    return EpisodeRecorder(record, mode=record_mode, labels=labels)
 
 
-def sweep_recorder(root, task, mode: str, base=DEFAULT_BASE) -> EpisodeRecorder:
+def recording_path(root, config_id: str, run: int) -> Path:
+    """``<root>/recordings/<config_id>/run_<run:04d>.rrd``: inside the sweep's results folder ``root``,
+    so recordings of different sweeps never share a path."""
+    return Path(root) / "recordings" / str(config_id) / f"run_{int(run):04d}.rrd"
+
+
+def every_nth_evaluation(eval_every: int, record_evals: int):
+    """A ``select`` predicate for :class:`EpisodeRecorder`: training episodes, and the episodes of every
+    ``record_evals``-th evaluation point (evaluation episodes are labelled with the training episodes
+    done, a multiple of ``eval_every``); ``record_evals = 0`` selects no evaluation episode."""
+    if isinstance(record_evals, bool) or not isinstance(record_evals, int) or record_evals < 0:
+        raise ValueError(f"record_evals must be an int >= 0, got {record_evals!r}")
+
+    def select(labels) -> bool:
+        if labels.get("phase") != "eval":
+            return True
+        return record_evals > 0 and (int(labels["episode"]) // eval_every) % record_evals == 0
+    return select
+
+
+def sweep_recorder(root, task, mode: str, record_evals: int = 1) -> EpisodeRecorder:
     """The recorder of one run of a sweep: ``task`` has ``.config`` (a RunConfig), ``.run`` and ``.seed``.
 
-    Labels every episode with the run, seed, domain, method, budget and config_id.
+    Writes :func:`recording_path` of the results folder ``root``; labels every episode with
+    the run, seed, domain, method, budget and config_id; ``record_evals``: record only every
+    n-th evaluation (0: none; see :func:`every_nth_evaluation`).
     """
     cfg = task.config
-    root = Path(root).resolve()          # a sweep run from "." still gets its folder's name
-    path = recording_path(root, cfg.config_id, task.run, base)
+    root = Path(root).resolve()
+    path = recording_path(root, cfg.config_id, task.run)
     # the seed as text: run seeds are 63-bit and AnyValues would store an int64 anyway
     labels = {"run": int(task.run), "seed": str(task.seed), "domain": cfg.domain, "method": cfg.method,
               "budget": "inf" if math.isinf(cfg.budget) else str(int(cfg.budget)), "config_id": cfg.config_id}
     rid = f"{root.name}/{cfg.config_id}/run_{int(task.run):04d}"
-    return EpisodeRecorder(path, mode=mode, labels=labels, recording_id=rid)
+    select = None if record_evals == 1 else every_nth_evaluation(cfg.eval_every, record_evals)
+    return EpisodeRecorder(path, mode=mode, labels=labels, recording_id=rid, select=select)

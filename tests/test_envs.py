@@ -338,3 +338,72 @@ def test_gym_out_of_time_is_a_truncation():
         env.reset()
     assert ("OUT_OF_TIME", False, True, 0.0) in ends
     assert all(trunc == (status == "OUT_OF_TIME") and term != trunc for status, term, trunc, _ in ends)
+
+
+# --- hardening: grid defaults and keywords, record= on every env, keeper names ---------------------------
+
+def test_grid_envs_share_the_train_default_and_take_grid_size():
+    from hfo_sim.experiment.config import PROTOCOLS
+    from hfo_sim.grid import predator_prey, spread
+
+    assert predator_prey.parallel_env().core.size == dict(PROTOCOLS["predator-prey"]["domain_options"])["size"] == 5
+    assert predator_prey.PredatorPreyCore().size == 5
+    assert predator_prey.parallel_env(grid_size=7).core.size == 7
+    assert spread.parallel_env(grid_size=4, landmarks=((0, 0), (3, 3))).core.size == 4
+    with pytest.raises(TypeError):
+        predator_prey.parallel_env(size=7)                       # one keyword name: grid_size
+    with pytest.raises(ValueError, match=r"size must be an int in \[3, 100\]"):
+        predator_prey.parallel_env(grid_size=100_000)            # refused at once, not a hang
+
+
+@pytest.mark.parametrize("module, success", [("predator_prey", "CAPTURED"), ("spread", "COVERED")])
+def test_grid_envs_record_episodes(tmp_path, module, success):
+    import importlib
+
+    from hfo_sim.replay import read_episodes
+
+    mod = importlib.import_module(f"hfo_sim.grid.{module}")
+    kw = {"grid_size": 3} if module == "predator_prey" else {}
+    played = {}
+    for mode in ("all", "goals"):
+        env = mod.parallel_env(record=tmp_path / f"{mode}.rrd", record_mode=mode, max_steps=30, **kw)
+        rng = np.random.default_rng(0)
+        played[mode] = []
+        for ep in range(40):
+            env.reset(seed=ep)
+            while env.agents:
+                _, _, _, _, infos = env.step({a: int(rng.integers(5)) for a in env.agents})
+            played[mode].append((ep, next(iter(infos.values()))["status"], env.core.episode_cycles))
+        env.close()
+    assert played["all"] == played["goals"]                      # recording changes nothing in play
+    eps = read_episodes(tmp_path / "all.rrd")
+    assert [(e["episode"], e["outcome"], e["cycles"]) for e in eps] == played["all"]
+    assert all(e["env"] == mod.parallel_env().metadata["name"] for e in eps)
+    goals = [(e["episode"], e["outcome"]) for e in read_episodes(tmp_path / "goals.rrd")]
+    assert goals == [(ep, s) for ep, s, _ in played["all"] if s == success] and goals
+
+
+def test_hfo_envs_accept_keeper_names_as_the_cli_does():
+    env = gymnasium.make("hfo_sim/HFO-v0", offense=2, keeper="line")
+    assert isinstance(env.unwrapped.game.keeper, LineKeeper)
+    env.reset(seed=0)
+    env.close()
+    assert isinstance(parallel_env(offense=2, keeper="static").game.keeper, StaticKeeper)
+    assert isinstance(HFOEnv(keeper=StaticKeeper()).game.keeper, StaticKeeper)
+    from scripted_keeper.base import KeeperError
+
+    with pytest.raises(KeeperError, match="unknown keeper spec 'goalie9000'"):
+        HFOEnv(keeper="goalie9000")
+
+
+def test_info_cycles_is_the_cycles_of_the_step_as_the_readme_says():
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    (line,) = [ln for ln in readme.splitlines() if ln.startswith('info["status"], info["cycles"]')]
+    assert "cycles simulated by this step" in line
+    env = HFOEnv(offense=1)
+    env.reset(seed=3)
+    before = env.game.episode_cycles
+    _, _, term, trunc, info = env.step(int(Action.DRIBBLE))
+    assert info["cycles"] == env.game.episode_cycles - before > 0

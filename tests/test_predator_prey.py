@@ -35,7 +35,7 @@ def is_capture(predators, prey, n, wrap):
 # --- capture ----------------------------------------------------------------
 
 def test_four_cardinal_predators_capture_and_reward_one():
-    core = PredatorPreyCore(prey_random=0.2, seed=0)
+    core = PredatorPreyCore(size=10, prey_random=0.2, seed=0)
     core.set_positions([(5, 6), (5, 4), (4, 5), (6, 5)], (5, 5))
     assert core.deciders() == [0, 1, 2, 3]
     reward, done, cycles = core.step(STAY4)
@@ -48,14 +48,14 @@ def test_four_cardinal_predators_capture_and_reward_one():
 
 def test_three_neighbours_do_not_capture():
     for seed in range(30):
-        core = PredatorPreyCore(prey_random=0.2, seed=seed)
+        core = PredatorPreyCore(size=10, prey_random=0.2, seed=seed)
         core.set_positions([(5, 6), (5, 4), (4, 5), (0, 0)], (5, 5))
         reward, done, _ = core.step(STAY4)
         assert (reward, done, core.status) == (0.0, False, "IN_GAME")
 
 
 def test_diagonal_predators_do_not_capture():
-    core = PredatorPreyCore(prey_random=0.0, seed=1)
+    core = PredatorPreyCore(size=10, prey_random=0.0, seed=1)
     core.set_positions([(4, 4), (6, 6), (4, 6), (6, 4)], (5, 5))
     # fleeing prey: every neighbour is at distance 1+1+3+3 = 8 = Stay's 2+2+2+2; it may move or stay
     reward, done, _ = core.step(STAY4)
@@ -170,7 +170,7 @@ def test_wall_bounded_and_wrap_on_torus():
 def test_two_predators_into_one_cell_the_earlier_one_wins():
     outcomes = {}
     for seed in range(400):
-        core = PredatorPreyCore(prey_random=0.0, seed=seed)
+        core = PredatorPreyCore(size=10, prey_random=0.0, seed=seed)
         core.set_positions([(2, 5), (4, 5)] + FAR, (0, 0))
         core.step([RIGHT, LEFT, STAY, STAY])
         p = tuple(core.positions()[0][:2])
@@ -182,7 +182,7 @@ def test_two_predators_into_one_cell_the_earlier_one_wins():
 def test_following_succeeds_only_if_the_leader_moves_first():
     outcomes = set()
     for seed in range(100):
-        core = PredatorPreyCore(prey_random=0.0, seed=seed)
+        core = PredatorPreyCore(size=10, prey_random=0.0, seed=seed)
         core.set_positions([(2, 2), (3, 2)] + FAR, (0, 9))
         core.step([RIGHT, RIGHT, STAY, STAY])
         outcomes.add(tuple(core.positions()[0][:2]))
@@ -191,7 +191,7 @@ def test_following_succeeds_only_if_the_leader_moves_first():
 
 def test_swapping_places_is_blocked():
     for seed in range(50):
-        core = PredatorPreyCore(prey_random=0.0, seed=seed)
+        core = PredatorPreyCore(size=10, prey_random=0.0, seed=seed)
         core.set_positions([(2, 7), (3, 7)] + FAR, (0, 0))
         core.step([RIGHT, LEFT, STAY, STAY])
         assert core.positions()[0][:2] == [(2, 7), (3, 7)]
@@ -199,7 +199,7 @@ def test_swapping_places_is_blocked():
 
 def test_predator_cannot_enter_the_prey_cell():
     for seed in range(50):
-        core = PredatorPreyCore(prey_random=0.0, seed=seed)
+        core = PredatorPreyCore(size=10, prey_random=0.0, seed=seed)
         core.set_positions([(4, 5), (0, 0), (9, 0), (0, 9)], (5, 5))
         core.step([RIGHT, STAY, STAY, STAY])
         preds, prey = core.positions()
@@ -303,7 +303,7 @@ def test_bad_input_is_rejected_with_clear_errors():
         PredatorPreyCore(rng=42)
     with pytest.raises(ValueError, match="rng or seed"):
         PredatorPreyCore(rng=np.random.default_rng(), seed=1)
-    core = PredatorPreyCore(seed=0)
+    core = PredatorPreyCore(size=10, seed=0)
     core.reset()
     with pytest.raises(ValueError, match=r"\[0, 5\)"):
         core.step([0, 1, 2, 5])
@@ -329,7 +329,7 @@ def test_representation_spec_and_tile_coding_accepts_observations():
     import learners.representation as lr
 
     rep = lr.make_representation(REPRESENTATION, n_dims=PredatorPreyCore.obs_dim)
-    core = PredatorPreyCore(seed=3)
+    core = PredatorPreyCore(size=10, seed=3)
     core.reset()
     s = rep.encode(core.observation(0))
     assert len(s.tiles) == 8
@@ -339,14 +339,14 @@ def test_pettingzoo_parallel_api_and_seed():
     env = pp.parallel_env()
     parallel_api_test(env, num_cycles=300)
     parallel_seed_test(pp.parallel_env, num_cycles=200)
-    small = pp.parallel_env(size=3)        # captures happen: terminations are exercised
+    small = pp.parallel_env(grid_size=3)        # captures happen: terminations are exercised
     parallel_api_test(small, num_cycles=300)
     assert env.observation_space("predator_0") is env.observation_space("predator_0")
     assert env.possible_agents == ["predator_0", "predator_1", "predator_2", "predator_3"]
 
 
 def test_pettingzoo_capture_terminates_all_predators():
-    env = pp.parallel_env(size=3)
+    env = pp.parallel_env(grid_size=3)
     statuses = set()
     rng = np.random.default_rng(0)                # seeded random actions: the test is deterministic
     for seed in range(40):

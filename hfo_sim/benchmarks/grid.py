@@ -2,13 +2,15 @@
 
 Measured (wall-clock seconds via ``time.perf_counter`` on the calling process, one core):
 
-* ``*_core_steps_per_s``: core steps per second under uniformly random actions, one
+* ``*_core_steps_per_s``: core steps per second (Predator-Prey on SPEC's 10 x 10 torus) under
+  uniformly random actions, one
   ``observation(i)`` per agent per step included (the learners read them every step);
   ``*_core_bare_steps_per_s`` the same without observations.
 * ``spread_run_s``: one run of the paper's Spread protocol (SPEC section 7): 50,000
   training episodes of two independent SARSA(lambda) learners (tabular, alpha 0.1,
   gamma 0.9, lambda 0.9, epsilon 0.1), and every 100 training episodes 100 greedy
-  evaluation episodes (ARS).  Target: < 10 s.
+  evaluation episodes (ARS).  Target: < 10 s.  ``spread_run_full_s`` is the time of
+  ``spread_episodes`` scaled to 50,000 (``spread_extrapolated`` when fewer were run).
 * ``pp_run_s``: one Predator-Prey run of the protocol (5 x 5 torus): 10,000 training
   episodes of four independent Q(lambda) learners (tile coding, 8 tilings of width 0.5);
   the protocol's evaluation is the training episodes themselves.  Target: < 60 s.
@@ -100,14 +102,16 @@ def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_epis
     the full 2,500 steps, ``pp10_episodes`` timed and extrapolated.
     """
     out: dict = {}
-    out["pp_core_steps_per_s"] = core_steps_per_s(PredatorPreyCore(), core_steps, seed)
-    out["pp_core_bare_steps_per_s"] = core_steps_per_s(PredatorPreyCore(), core_steps, seed, observe=False)
+    out["pp_core_steps_per_s"] = core_steps_per_s(PredatorPreyCore(size=10), core_steps, seed)
+    out["pp_core_bare_steps_per_s"] = core_steps_per_s(PredatorPreyCore(size=10), core_steps, seed, observe=False)
     out["spread_core_steps_per_s"] = core_steps_per_s(SpreadCore(), core_steps, seed)
     out["spread_core_bare_steps_per_s"] = core_steps_per_s(SpreadCore(), core_steps, seed, observe=False)
 
     sp = spread_run(spread_episodes, seed=seed)
     scale = 50_000 / spread_episodes
     out.update(sp)
+    out["spread_episodes"] = spread_episodes
+    out["spread_extrapolated"] = spread_episodes < 50_000
     out["spread_run_full_s"] = sp["spread_run_s"] * scale
     out["spread_target_s"] = 10.0
 

@@ -62,7 +62,8 @@ cycles simulated by this ``step`` (by ``reset``: cycles run up to the first deci
 ## Arguments
 
 ``offense`` (1-4, default 1), ``teammate_policy`` (default ``"scripted"``),
-and, passed to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
+and, passed to :class:`HFOGame`: ``keeper`` (a keeper object, or a name or spec as on the command
+line: ``"agent2d"``, ``"line"``, ``"static"``, ``"path/to/file.py:ClassName"``), ``frames_per_trial`` (200),
 ``untouched_time`` (100), ``deterministic`` (True: no server noise),
 ``offense_on_ball`` (False). ``render_mode``: only ``None`` (no rendering).
 ``record``: a path; every episode (``record_mode="all"``) or only the goals
@@ -84,6 +85,8 @@ from gymnasium import spaces
 from hfo_sim.constants import Action, Status
 from hfo_sim.game import HFOGame
 from hfo_sim.policies import POLICIES
+from hfo_sim.recording import env_recorder
+from scripted_keeper.loading import as_keeper
 
 __all__ = ["HFOEnv", "MAX_RESET_ATTEMPTS"]
 
@@ -111,14 +114,14 @@ class HFOEnv(gym.Env):
         self.offense = int(offense)
         self.teammate_policy = teammate_policy
         self._policy = POLICIES[teammate_policy]
-        self.game = HFOGame(offense=self.offense, keeper=keeper, frames_per_trial=frames_per_trial,
+        self.game = HFOGame(offense=self.offense, keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
                             untouched_time=untouched_time, deterministic=deterministic,
                             offense_on_ball=offense_on_ball)
         self.observation_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
         self.action_space = spaces.Discrete(4)
         self._ready = False
-        self._recorder = _make_recorder(record, record_mode, {"env": "HFO-v0", "offense": self.offense,
-                                                               "teammate_policy": teammate_policy})
+        self._recorder = env_recorder(record, record_mode, {"env": "HFO-v0", "offense": self.offense,
+                                                            "teammate_policy": teammate_policy})
         self._episode = 0
 
     # -- internals ---------------------------------------------------------------
@@ -187,17 +190,6 @@ class HFOEnv(gym.Env):
         """Close the recording, if any (the ``.rrd`` file is complete afterwards)."""
         if self._recorder is not None:
             self._recorder.close()
-
-
-def _make_recorder(record, record_mode: str, labels: dict):
-    """An EpisodeRecorder writing to ``record`` (None: no recording); record_mode "all" or "goals"."""
-    if record_mode not in ("all", "goals"):
-        raise ValueError(f"record_mode must be 'all' or 'goals', got {record_mode!r}")
-    if record is None:
-        return None
-    from hfo_sim.recording import EpisodeRecorder
-
-    return EpisodeRecorder(record, mode=record_mode, labels=labels)
 
 
 def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:

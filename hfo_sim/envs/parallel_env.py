@@ -28,7 +28,7 @@ agents ``offense_0 .. offense_{n-1}`` against the goalkeeper.
   seed (``reset()`` continues it; before any seed it is seeded from OS entropy). If a trial ends during its opening MOVE cycles (before any attacker can
   kick), the next trial seed is drawn and the reset repeats.
 
-Keyword arguments go to :class:`HFOGame`: ``keeper``, ``frames_per_trial`` (200),
+Keyword arguments go to :class:`HFOGame`: ``keeper`` (an object, or a name or spec such as ``"line"``), ``frames_per_trial`` (200),
 ``untouched_time`` (100), ``deterministic`` (True), ``offense_on_ball`` (False).
 ``record``: a path; every episode (``record_mode="all"``) or only the goals
 (``record_mode="goals"``) is written to that rerun ``.rrd`` file
@@ -44,6 +44,8 @@ from pettingzoo import ParallelEnv
 
 from hfo_sim.constants import Action, Status
 from hfo_sim.game import HFOGame
+from hfo_sim.recording import env_recorder
+from scripted_keeper.loading import as_keeper
 
 __all__ = ["HFOParallelEnv", "parallel_env", "DECIDER_MASK", "MOVE_MASK"]
 
@@ -70,15 +72,13 @@ class HFOParallelEnv(ParallelEnv):
                  render_mode: str | None = None, record=None, record_mode: str = "all"):
         if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
             raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
-        if record_mode not in ("all", "goals"):
-            raise ValueError(f"record_mode must be 'all' or 'goals', got {record_mode!r}")
         if illegal_action not in ("raise", "move"):
             raise ValueError(f"illegal_action must be 'raise' or 'move', got {illegal_action!r}")
         if render_mode is not None:
             raise ValueError(f"render_mode must be None (no rendering), got {render_mode!r}")
         self.render_mode = None
         self.illegal_action = illegal_action
-        self.game = HFOGame(offense=int(offense), keeper=keeper, frames_per_trial=frames_per_trial,
+        self.game = HFOGame(offense=int(offense), keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
                             untouched_time=untouched_time, deterministic=deterministic,
                             offense_on_ball=offense_on_ball)
         self.possible_agents = [f"offense_{i}" for i in range(int(offense))]
@@ -91,13 +91,8 @@ class HFOParallelEnv(ParallelEnv):
         self.action_spaces = {a: self._act_space for a in self.possible_agents}
         self._rng = np.random.default_rng()
         self._deciders: list[int] = []
-        self._recorder = None
+        self._recorder = env_recorder(record, record_mode, {"env": "hfo_v0", "offense": int(offense)})
         self._episode = 0
-        if record is not None:
-            from hfo_sim.recording import EpisodeRecorder
-
-            self._recorder = EpisodeRecorder(record, mode=record_mode,
-                                             labels={"env": "hfo_v0", "offense": int(offense)})
 
     def observation_space(self, agent):
         return self.observation_spaces[agent]

@@ -15,6 +15,8 @@ import math
 import zlib
 from dataclasses import dataclass, field
 
+from hfo_sim.grid import predator_prey, spread
+
 METHODS = ("psaf", "adhoctd", "adhoctd-q", "multi-iql")
 DOMAINS = ("hfo", "predator-prey", "spread")
 LEARNERS = ("sarsa", "q")
@@ -33,7 +35,7 @@ PROTOCOLS: dict[str, dict] = {
     "predator-prey": dict(episodes=10_000, eval_every=100, eval_episodes=0, runs=100,
                           budgets=(math.inf, 2500, 1800), learner="q", metric="tg",
                           metrics=("tg",), v_a=0.2, v_b=1.0, explore="uniform",
-                          domain_options={"size": 5}),
+                          domain_options={"size": predator_prey.DEFAULT_SIZE}),
     "spread": dict(episodes=50_000, eval_every=100, eval_episodes=100, runs=1000,
                    budgets=(math.inf, 3000, 1500), learner="sarsa", metric="ars",
                    metrics=("ars",), v_a=1.0, v_b=0.5, explore="uniform"),
@@ -41,6 +43,34 @@ PROTOCOLS: dict[str, dict] = {
 
 #: Whether a larger value of the metric is better (for the report's wording).
 HIGHER_IS_BETTER = {"gp": True, "tg": False, "ars": True}
+
+#: Per domain, the settings a run uses when its ``domain_options`` do not name them (the domain
+#: cores' defaults). ``hfo_sim.train`` stores an option only when it differs from these (or the
+#: protocol names it), so ``--attackers 3`` and no flag are one configuration with one seed.
+DOMAIN_DEFAULTS: dict[str, dict] = {
+    "hfo": {"offense": 3, "frames_per_trial": 200},
+    "predator-prey": {"size": predator_prey.DEFAULT_SIZE, "max_steps": predator_prey.DEFAULT_MAX_STEPS},
+    "spread": {"max_steps": spread.DEFAULT_MAX_STEPS},
+}
+#: The option holding each domain's episode limit (HFO in cycles, the grids in steps).
+EPISODE_LIMIT_OPTION = {"hfo": "frames_per_trial", "predator-prey": "max_steps", "spread": "max_steps"}
+
+
+def domain_setting(domain: str, domain_options, name: str):
+    """The value of domain setting ``name`` of a run: from its ``domain_options`` pairs, else the default."""
+    return dict(domain_options).get(name, DOMAIN_DEFAULTS[domain].get(name))
+
+
+def metric_range(domain: str, metric: str, domain_options=()) -> tuple[float, float]:
+    """The values a metric can take: GP [0, 100] %, TG [0, the episode limit] cycles or steps,
+    ARS [-1, 1] (a mean of discounted rewards in {-1, 0, 1}). Confidence bands are clipped to it."""
+    if metric == "gp":
+        return 0.0, 100.0
+    if metric == "tg":
+        return 0.0, float(domain_setting(domain, domain_options, EPISODE_LIMIT_OPTION[domain]))
+    if metric == "ars":
+        return -1.0, 1.0
+    return -math.inf, math.inf
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,8 @@ Both domains share the grid conventions documented here:
 Each module offers a lean core (``PredatorPreyCore``, ``SpreadCore``) honouring
 the domain contract of ``docs/architecture.md`` and a PettingZoo
 ``parallel_env(...)`` built on it.  :class:`GridParallelEnv` below is that
-shared PettingZoo wrapper; it is defined before the domain modules are imported
+shared PettingZoo wrapper (``record=PATH``, ``record_mode="all"`` or ``"goals"``: episodes go to a
+rerun ``.rrd`` file, :class:`hfo_sim.recording.EpisodeRecorder`); it is defined before the domain modules are imported
 because they subclass it.
 """
 
@@ -105,8 +106,12 @@ class GridParallelEnv(ParallelEnv):
     metadata = {"name": "grid_v0", "render_modes": [], "is_parallelizable": True}
     agent_prefix = "agent"
 
-    def __init__(self, core):
+    def __init__(self, core, record=None, record_mode: str = "all"):
+        from hfo_sim.recording import env_recorder
+
         self.core = core
+        self._recorder = env_recorder(record, record_mode, {"env": self.metadata["name"], "size": core.size})
+        self._episode = 0
         self.possible_agents = [f"{self.agent_prefix}_{i}" for i in range(core.n_agents)]
         self.agents = []
         self.render_mode = None
@@ -135,6 +140,8 @@ class GridParallelEnv(ParallelEnv):
         return {a: core.observation(i).copy() for i, a in enumerate(self.possible_agents)}
 
     def reset(self, seed=None, options=None):
+        if self._recorder is not None:       # an episode left unfinished is dropped by the next begin
+            self._recorder.begin_episode(self.core, episode=self._episode)
         self.core.reset(seed)
         self.agents = list(self.possible_agents)
         status = self.core.status
@@ -158,13 +165,18 @@ class GridParallelEnv(ParallelEnv):
         infos = {a: {"status": status} for a in self.agents}
         if done:
             self.agents = []
+            if self._recorder is not None:
+                self._recorder.end_episode(core, status)
+                self._episode += 1
         return obs, rewards, terminations, truncations, infos
 
     def render(self):
         return None
 
     def close(self):
-        return None
+        """Close the recording, if any (the ``.rrd`` file is complete afterwards)."""
+        if self._recorder is not None:
+            self._recorder.close()
 
     def state(self):
         """Global state: the concatenated observations of every agent."""

@@ -57,6 +57,14 @@ from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, cell_ind
 #: width 0.5 over the normalised relative coordinates; SPEC section 4).
 REPRESENTATION = {"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5, "low": -1.0, "high": 1.0}
 
+#: Cells per side used by default everywhere (this core, ``parallel_env``, ``hfo_sim.train``): 5, not
+#: SPEC's 10, on which untrained predators never capture, so nothing is learnt
+#: (docs/predator_prey_study.md); ``grid_size=10`` restores SPEC's grid.
+DEFAULT_SIZE = 5
+#: The largest grid accepted (cells per side); the core's tables grow with size**2.
+MAX_SIZE = 100
+#: Episode limit in steps (SPEC section 6).
+DEFAULT_MAX_STEPS = 2500
 N_PREDATORS = 4
 _PREY = N_PREDATORS            # mover index of the prey in the resolution order
 _N_MOVERS = N_PREDATORS + 1
@@ -69,7 +77,7 @@ _OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PR
 class PredatorPreyCore(UniformStream):
     """Lean Predator-Prey core (domain contract of ``docs/architecture.md``).
 
-    Parameters: ``size`` N >= 3 (cells per side, default 10), ``wrap`` (torus,
+    Parameters: ``size`` N in [3, 100] (cells per side, default 5), ``wrap`` (torus,
     default True), ``max_steps`` >= 1 (default 2,500), ``prey_random`` in
     [0, 1] (probability of a random prey action, default 0.2), ``rng`` (a
     ``numpy.random.Generator``) or ``seed`` (an int: ``default_rng(seed)``);
@@ -80,11 +88,11 @@ class PredatorPreyCore(UniformStream):
     n_actions = N_ACTIONS
     obs_dim = 2 * N_PREDATORS
 
-    def __init__(self, size: int = 10, wrap: bool = True, max_steps: int = 2500,
+    def __init__(self, size: int = DEFAULT_SIZE, wrap: bool = True, max_steps: int = DEFAULT_MAX_STEPS,
                  prey_random: float = 0.2, rng: np.random.Generator | None = None,
                  seed: int | None = None):
-        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 3:
-            raise ValueError(f"size must be an int >= 3 (cells per side), got {size!r}")
+        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 3 <= size <= MAX_SIZE:
+            raise ValueError(f"size must be an int in [3, {MAX_SIZE}] (cells per side), got {size!r}")
         if not isinstance(wrap, (bool, np.bool_)):
             raise TypeError(f"wrap must be a bool, got {type(wrap).__name__}")
         rng = episode_rng(max_steps, rng, seed)
@@ -277,7 +285,10 @@ class PredatorPreyParallelEnv(GridParallelEnv):
     agent_prefix = "predator"
 
 
-def parallel_env(size: int = 10, wrap: bool = True, max_steps: int = 2500,
-                 prey_random: float = 0.2) -> PredatorPreyParallelEnv:
-    """PettingZoo parallel Predator-Prey environment (see the module docstring)."""
-    return PredatorPreyParallelEnv(PredatorPreyCore(size, wrap, max_steps, prey_random))
+def parallel_env(grid_size: int = DEFAULT_SIZE, wrap: bool = True, max_steps: int = DEFAULT_MAX_STEPS,
+                 prey_random: float = 0.2, record=None, record_mode: str = "all") -> PredatorPreyParallelEnv:
+    """PettingZoo parallel Predator-Prey environment (see the module docstring) on a ``grid_size`` x
+    ``grid_size`` grid (default 5, as ``hfo_sim.train --grid-size``); ``record``: a ``.rrd`` path
+    recording every episode (``record_mode="all"``) or the captures (``"goals"``)."""
+    return PredatorPreyParallelEnv(PredatorPreyCore(grid_size, wrap, max_steps, prey_random),
+                                   record=record, record_mode=record_mode)

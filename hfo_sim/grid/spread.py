@@ -51,6 +51,8 @@ REPRESENTATION = {"kind": "tabular", "scale": 6}
 
 N_AGENTS = 2
 DEFAULT_LANDMARKS = ((1, 1), (4, 4))
+DEFAULT_SIZE = 6               # SPEC's Spread grid
+DEFAULT_MAX_STEPS = 20         # SPEC's episode limit in steps
 MAX_SIZE = 24                  # the observation table has size**4 rows (24: 2.7 M floats)
 
 
@@ -68,8 +70,8 @@ class SpreadCore(UniformStream):
     n_actions = N_ACTIONS
     obs_dim = 6
 
-    def __init__(self, size: int = 6, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
-                 max_steps: int = 20, rng: np.random.Generator | None = None,
+    def __init__(self, size: int = DEFAULT_SIZE, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
+                 max_steps: int = DEFAULT_MAX_STEPS, rng: np.random.Generator | None = None,
                  seed: int | None = None):
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 2 <= size <= MAX_SIZE:
             raise ValueError(f"size must be an int in [2, {MAX_SIZE}] (cells per side), got {size!r}")
@@ -195,7 +197,9 @@ class SpreadParallelEnv(GridParallelEnv):
     agent_prefix = "agent"
 
 
-def parallel_env(size: int = 6, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
-                 max_steps: int = 20) -> SpreadParallelEnv:
-    """PettingZoo parallel Spread environment (see the module docstring)."""
-    return SpreadParallelEnv(SpreadCore(size, landmarks, max_steps))
+def parallel_env(grid_size: int = DEFAULT_SIZE, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
+                 max_steps: int = DEFAULT_MAX_STEPS, record=None, record_mode: str = "all") -> SpreadParallelEnv:
+    """PettingZoo parallel Spread environment (see the module docstring) on a ``grid_size`` x ``grid_size``
+    grid (default 6); ``record``: a ``.rrd`` path recording every episode (``record_mode="all"``) or the
+    covered ones (``"goals"``)."""
+    return SpreadParallelEnv(SpreadCore(grid_size, landmarks, max_steps), record=record, record_mode=record_mode)
