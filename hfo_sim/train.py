@@ -5,30 +5,54 @@ HFO 10,000 training episodes with 100 greedy evaluation episodes every 20;
 Predator-Prey 10,000 episodes averaged in blocks of 100; Spread 50,000
 episodes with 100 evaluation episodes every 100. ``--runs`` repeats each
 (method, budget) configuration; the runs go to worker processes (``--workers``,
-default all cores) or a Ray cluster (``--backend ray``). Results go to ``--out``
-(default a new folder under ``runs/``), one file per finished run, and the
-report (``python -m hfo_sim.report``) is written at the end.
+default all cores, never more than the runs to do) or a Ray cluster (``--backend ray``).
+Results go to ``--out`` (default a new folder under ``runs/``; an existing folder must be
+empty), one file per finished run, and the report (``python -m hfo_sim.report``) is
+written at the end. ``--resume DIR`` finishes a sweep from its manifest: no other flag is
+needed, and the configuration flags that are given must agree with it.
 
-Exit codes: 0 every run finished, 1 some run failed, 2 bad input, 130 interrupted.
+Every input is checked before anything is created. Exit codes: 0 every run finished,
+1 some run failed (or a file could not be written), 2 bad input, 130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import datetime as _dt
-import json
 import math
-import os
 import platform
 import sys
 from importlib import metadata
 from pathlib import Path
 
-from .cli import Parser, UsageError, int_at_least
+from .cli import EXIT_FAILED, EXIT_INTERRUPTED, Parser, UsageError, check_output_file, exit_process, int_in_range, \
+    one_line, plural, run_main
 from .experiment import results
-from .experiment.config import DOMAINS, LEARNERS, METHODS, PROTOCOLS, RunConfig, budget_str, parse_budget
+from .experiment.config import (DOMAINS, EPISODE_LIMIT_OPTION, LEARNERS, METHODS, PROTOCOLS, RunConfig, budget_str,
+                                domain_setting, parse_budget)
+from .grid.predator_prey import MAX_SIZE as MAX_GRID_SIZE
 
+PROG = "hfo_sim.train"
 RECORD_CHOICES = ("none", "goals", "eval", "all")
+#: Upper limits of the counts (a typo of a few digits must not hang or exhaust memory).
+MAX_RUNS = 10_000
+MAX_EPISODES = 1_000_000
+MAX_EVAL_EPISODES = 100_000
+MAX_EPISODE_LIMIT = 100_000
+MAX_WORKERS = 256
+MAX_ATTACKERS = 4
+#: Above this many evaluation episodes recorded in a sweep, ``--record goals``/``eval`` warns.
+RECORD_WARN_EPISODES = 10_000
+#: Measured size of one recorded HFO goal episode (about 63 cycles) in the ``.rrd`` file.
+HFO_RECORDED_EPISODE_BYTES = 27_000
+
+#: Flags that define the configurations, by argparse dest (checked against the manifest on --resume).
+CONFIG_FLAGS = ("domain", "method", "budget", "runs", "seed", "episodes", "eval_every", "eval_episodes", "learner",
+                "alpha", "gamma", "lam", "epsilon", "v_a", "v_b", "explore", "selection", "ask_conditions",
+                "attackers", "grid_size", "max_steps")
+#: Defaults of the configuration flags that do not depend on the domain.
+FLAG_DEFAULTS = {"domain": "hfo", "method": ["psaf"], "budget": [math.inf], "runs": 1, "seed": 0,
+                 "alpha": 0.1, "gamma": 0.9, "lam": 0.9, "epsilon": 0.1, "selection": "random"}
 
 
 def _unit_float(name, low_open=False):
@@ -64,56 +88,79 @@ def _budget(text):
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
+def _renamed_offense(text):
+    raise argparse.ArgumentTypeError("train's number of HFO attackers is --attackers (as in scripted_keeper."
+                                     "evaluate, where --offense names the attacking policy)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = Parser(prog="python -m hfo_sim.train",
-                description="Train teams of SARSA(λ)/Q(λ) learners with an advising method (PSAF, AdhocTD, "
-                            "AdhocTD-Q, Multi-IQL) on HFO, Predator-Prey or Spread, and report the learning curves.")
+    p = Parser(prog=f"python -m {PROG}",
+               description="Train teams of SARSA(λ)/Q(λ) learners with an advising method (PSAF, AdhocTD, "
+                           "AdhocTD-Q, Multi-IQL) on HFO, Predator-Prey or Spread, and report the learning curves.")
     p.add_argument("--method", nargs="+", choices=METHODS, default=None, metavar="METHOD",
                    help=f"advising method(s), several allowed: {', '.join(METHODS)} (default: psaf)")
-    p.add_argument("--domain", choices=DOMAINS, default="hfo", help="domain (default: hfo)")
+    p.add_argument("--domain", choices=DOMAINS, default=None, help="domain (default: hfo)")
     p.add_argument("--budget", nargs="+", type=_budget, default=None, metavar="B",
                    help="b_ask = b_give per agent, non-negative integers or 'inf', several allowed (default: inf)")
-    p.add_argument("--episodes", type=int_at_least("--episodes", 1), default=None,
-                   help="training episodes per run (default: the paper's, HFO 10000, Predator-Prey 10000, Spread 50000)")
-    p.add_argument("--eval-every", type=int_at_least("--eval-every", 1), default=None,
-                   help="training episodes between evaluations (default: HFO 20, Predator-Prey 100, Spread 100)")
-    p.add_argument("--eval-episodes", type=int_at_least("--eval-episodes", 0), default=None,
-                   help="greedy evaluation episodes per evaluation; 0 averages the training episodes instead "
-                        "(default: HFO 100, Predator-Prey 0, Spread 100)")
-    p.add_argument("--runs", type=int_at_least("--runs", 1), default=1, help="independent runs per configuration (default: 1)")
-    p.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="root seed; each (configuration, run) derives its own (default: 0)")
-    p.add_argument("--workers", type=int_at_least("--workers", 1), default=None, help="worker processes (default: all cores)")
+    p.add_argument("--episodes", type=int_in_range("--episodes", 1, MAX_EPISODES), default=None,
+                   help=f"training episodes per run, 1 to {MAX_EPISODES:,} (default: the paper's, HFO 10000, "
+                        "Predator-Prey 10000, Spread 50000)")
+    p.add_argument("--eval-every", type=int_in_range("--eval-every", 1, MAX_EPISODES), default=None,
+                   help="training episodes between evaluations, at most --episodes (default: HFO 20, "
+                        "Predator-Prey 100, Spread 100)")
+    p.add_argument("--eval-episodes", type=int_in_range("--eval-episodes", 0, MAX_EVAL_EPISODES), default=None,
+                   help=f"greedy evaluation episodes per evaluation, 0 to {MAX_EVAL_EPISODES:,}; 0 (Predator-Prey "
+                        "only) averages the training episodes instead (default: HFO 100, Predator-Prey 0, Spread 100)")
+    p.add_argument("--runs", type=int_in_range("--runs", 1, MAX_RUNS), default=None,
+                   help=f"independent runs per configuration, 1 to {MAX_RUNS:,} (default: 1)")
+    p.add_argument("--seed", type=int_in_range("--seed", 0), default=None,
+                   help="root seed; each (configuration, run) derives its own (default: 0)")
+    p.add_argument("--workers", type=int_in_range("--workers", 1, MAX_WORKERS), default=None,
+                   help=f"worker processes, 1 to {MAX_WORKERS}, never more than the runs to do (default: all cores)")
     p.add_argument("--backend", choices=("local", "ray"), default="local",
                    help="local worker processes, or a Ray cluster (pip install 'hfo_sim[ray]') (default: local)")
-    p.add_argument("--address", default=None, help="with --backend ray: address of an existing cluster (default: start one here)")
-    p.add_argument("--out", type=Path, default=None, help="results folder (default: a new folder under runs/)")
+    p.add_argument("--address", default=None,
+                   help="with --backend ray: address of an existing cluster whose nodes see the results folder "
+                        "(default: start one here)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="results folder, new or empty (default: a new folder under runs/)")
     p.add_argument("--resume", type=Path, default=None, metavar="DIR",
-                   help="finish the interrupted sweep in DIR without redoing finished runs (same flags as the first call)")
+                   help="finish the interrupted sweep in DIR from its manifest, without redoing finished runs; "
+                        "configuration flags may be left out, those given must agree with it")
     p.add_argument("--learner", choices=LEARNERS, default=None,
                    help="sarsa: SARSA(λ); q: Watkins Q(λ) (default: the paper's, HFO and Spread sarsa, Predator-Prey q)")
-    p.add_argument("--alpha", type=_unit_float("--alpha", low_open=True), default=0.1, help="learning rate α in (0, 1] (default: 0.1)")
-    p.add_argument("--gamma", type=_unit_float("--gamma"), default=0.9, help="discount γ in [0, 1] (default: 0.9)")
-    p.add_argument("--lam", type=_unit_float("--lam"), default=0.9, help="trace decay λ in [0, 1] (default: 0.9)")
-    p.add_argument("--epsilon", type=_unit_float("--epsilon"), default=0.1, help="exploration ε in [0, 1] (default: 0.1)")
+    p.add_argument("--alpha", type=_unit_float("--alpha", low_open=True), default=None,
+                   help="learning rate α in (0, 1] (default: 0.1)")
+    p.add_argument("--gamma", type=_unit_float("--gamma"), default=None, help="discount γ in [0, 1] (default: 0.9)")
+    p.add_argument("--lam", type=_unit_float("--lam"), default=None, help="trace decay λ in [0, 1] (default: 0.9)")
+    p.add_argument("--epsilon", type=_unit_float("--epsilon"), default=None,
+                   help="exploration ε in [0, 1] (default: 0.1)")
     p.add_argument("--v-a", type=_positive_float("--v-a"), default=None,
                    help="asking parameter v_a of P_ask (default: HFO 0.5, Predator-Prey 0.2, Spread 1.0)")
     p.add_argument("--v-b", type=_positive_float("--v-b"), default=None,
                    help="giving parameter v_b of P_give (default: HFO 1.5, Predator-Prey 1.0, Spread 0.5)")
     p.add_argument("--explore", choices=("uniform", "reference"), default=None,
                    help="exploratory pick: uniform, or HFO's reference SHOOT/DRIBBLE 1/3, passes 1/6 (default: HFO reference)")
-    p.add_argument("--selection", choices=("random", "confident"), default="random",
+    p.add_argument("--selection", choices=("random", "confident"), default=None,
                    help="PSAF's Γ when several sharers send a value for one action (default: random, as in the paper)")
     p.add_argument("--ask-conditions", choices=("reference", "none"), default=None,
                    help="reference: ask only after the first finished episode and once per state per episode, as the "
                         "reference HFO implementation does; none: ask at every decision (default: HFO reference, grids none)")
-    p.add_argument("--offense", type=int_at_least("--offense", 1), default=None, help="HFO: attackers (default: 3)")
-    p.add_argument("--grid-size", type=int_at_least("--grid-size", 1), default=None, help="Predator-Prey: N of the N x N torus (default: 5; SPEC's 10 gives the learners no capture to learn from)")
-    p.add_argument("--max-steps", type=int_at_least("--max-steps", 1), default=None,
-                   help="episode limit: HFO frames_per_trial in cycles (default 200), Predator-Prey steps (default 2500), "
-                        "Spread steps (default 20)")
+    p.add_argument("--attackers", type=int_in_range("--attackers", 1, MAX_ATTACKERS), default=None,
+                   help=f"HFO: attackers against the keeper, 1 to {MAX_ATTACKERS} (default: 3)")
+    p.add_argument("--offense", type=_renamed_offense, default=None, help=argparse.SUPPRESS)
+    p.add_argument("--grid-size", type=int_in_range("--grid-size", 3, MAX_GRID_SIZE), default=None,
+                   help=f"Predator-Prey: N of the N x N torus, 3 to {MAX_GRID_SIZE} (default: 5; SPEC's 10 gives the "
+                        "learners no capture to learn from)")
+    p.add_argument("--max-steps", type=int_in_range("--max-steps", 1, MAX_EPISODE_LIMIT), default=None,
+                   help=f"episode limit, 1 to {MAX_EPISODE_LIMIT:,}: HFO frames_per_trial in cycles (default 200), "
+                        "Predator-Prey steps (default 2500), Spread steps (default 20)")
     p.add_argument("--record", choices=RECORD_CHOICES, default="none",
                    help="write rerun recordings (.rrd) of none, goal episodes, evaluation episodes or all episodes "
-                        "to recordings/ (default: none)")
+                        "to RESULTS_DIR/recordings/ (default: none)")
+    p.add_argument("--record-evals", type=int_in_range("--record-evals", 0, MAX_EPISODES), default=None, metavar="N",
+                   help="with --record: record the episodes of every N-th evaluation only; 0 records no evaluation "
+                        "episode, only training ones (default: 1, every evaluation)")
     p.add_argument("--save-agents", type=Path, default=None, metavar="PATH",
                    help="save the final team of the first run of the first configuration to PATH (.npz, no pickle)")
     p.add_argument("--no-report", action="store_true", help="do not write the report at the end")
@@ -121,36 +168,49 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _flag(dest: str) -> str:
+    return "--" + dest.replace("_", "-")
+
+
+def _value(args, dest: str):
+    """The value of a configuration flag: given, else its default (domain-dependent ones: None)."""
+    v = getattr(args, dest)
+    return FLAG_DEFAULTS.get(dest) if v is None else v
+
+
 def configs_from_args(args) -> list[RunConfig]:
-    proto = PROTOCOLS[args.domain]
-    methods = args.method or ["psaf"]
-    budgets = args.budget or [math.inf]
+    """The configurations of a new sweep (every method x budget); UsageError for flags that do not fit."""
+    domain = _value(args, "domain")
+    proto = PROTOCOLS[domain]
+    methods = _value(args, "method")
+    budgets = _value(args, "budget")
     episodes = args.episodes or proto["episodes"]
     eval_every = args.eval_every or proto["eval_every"]
     eval_episodes = proto["eval_episodes"] if args.eval_episodes is None else args.eval_episodes
     if eval_every > episodes:
         raise UsageError(f"--eval-every {eval_every} is larger than --episodes {episodes}; it must be at most --episodes")
-    if args.domain == "hfo" and eval_episodes == 0:
-        raise UsageError("--eval-episodes 0 is only allowed for predator-prey; HFO and Spread need evaluation episodes")
-    conditions = args.ask_conditions or ("reference" if args.domain == "hfo" else "none")
+    if domain != "predator-prey" and eval_episodes == 0:
+        raise UsageError(f"--eval-episodes 0 is only allowed for predator-prey; {domain} needs evaluation episodes "
+                         f"(1 to {MAX_EVAL_EPISODES:,})")
+    conditions = args.ask_conditions or ("reference" if domain == "hfo" else "none")
     options = dict(proto.get("domain_options", {}))
-    if args.offense is not None:
-        if args.domain != "hfo":
-            raise UsageError("--offense applies to --domain hfo only")
-        options["offense"] = args.offense
+    if args.attackers is not None:
+        if domain != "hfo":
+            raise UsageError("--attackers applies to --domain hfo only")
+        options["offense"] = args.attackers
     if args.grid_size is not None:
-        if args.domain != "predator-prey":
+        if domain != "predator-prey":
             raise UsageError("--grid-size applies to --domain predator-prey only")
         options["size"] = args.grid_size
     if args.max_steps is not None:
-        options["frames_per_trial" if args.domain == "hfo" else "max_steps"] = args.max_steps
+        options[EPISODE_LIMIT_OPTION[domain]] = args.max_steps
     if len(set(methods)) != len(methods) or len(set(map(budget_str, budgets))) != len(budgets):
         raise UsageError("each --method and --budget may be given once")
-    return [RunConfig(domain=args.domain, method=m, budget=b, episodes=episodes, eval_every=eval_every,
+    return [RunConfig(domain=domain, method=m, budget=b, episodes=episodes, eval_every=eval_every,
                       eval_episodes=eval_episodes, learner=args.learner or proto["learner"],
-                      alpha=args.alpha, gamma=args.gamma, lam=args.lam, epsilon=args.epsilon,
-                      v_a=args.v_a or proto["v_a"], v_b=args.v_b or proto["v_b"],
-                      explore=args.explore or proto["explore"], selection=args.selection,
+                      alpha=_value(args, "alpha"), gamma=_value(args, "gamma"), lam=_value(args, "lam"),
+                      epsilon=_value(args, "epsilon"), v_a=args.v_a or proto["v_a"], v_b=args.v_b or proto["v_b"],
+                      explore=args.explore or proto["explore"], selection=_value(args, "selection"),
                       ask_after_first_episode=conditions == "reference",
                       ask_once_per_state=conditions == "reference",
                       domain_options=tuple(sorted(options.items())))
@@ -167,6 +227,95 @@ def package_versions() -> dict:
     return out
 
 
+# -- resume: the manifest holds the configuration ------------------------------------------------
+def manifest_plan(root: Path, manifest: dict) -> tuple[list[RunConfig], int, int]:
+    """(configurations, runs, root seed) of a results folder's manifest; UsageError naming the file if bad."""
+    where = root / "manifest.json"
+    try:
+        configs = [RunConfig.from_dict(d) for d in manifest["configs"]]
+        runs, seed = manifest["runs"], manifest["seed"]
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise UsageError(f"{where}: not a manifest of hfo_sim.train ({type(exc).__name__}: {one_line(exc)})") from None
+    if not configs or not isinstance(runs, int) or runs < 1 or not isinstance(seed, int) or seed < 0 \
+            or any(c.domain not in DOMAINS for c in configs):
+        raise UsageError(f"{where}: not a manifest of hfo_sim.train (no configurations, or bad runs, seed or domain)")
+    return configs, runs, seed
+
+
+def stored_flags(configs: list[RunConfig], runs: int, seed: int) -> dict:
+    """What each configuration flag was in the sweep of ``configs`` (domain settings with their defaults)."""
+    c = configs[0]
+    d, opts = c.domain, c.domain_options
+    return {
+        "domain": d, "method": list(dict.fromkeys(x.method for x in configs)),
+        "budget": list(dict.fromkeys(x.budget for x in configs)), "runs": runs, "seed": seed,
+        "episodes": c.episodes, "eval_every": c.eval_every, "eval_episodes": c.eval_episodes, "learner": c.learner,
+        "alpha": c.alpha, "gamma": c.gamma, "lam": c.lam, "epsilon": c.epsilon, "v_a": c.v_a, "v_b": c.v_b,
+        "explore": c.explore, "selection": c.selection,
+        "ask_conditions": "reference" if c.ask_after_first_episode else "none",
+        "attackers": domain_setting(d, opts, "offense") if d == "hfo" else None,
+        "grid_size": domain_setting(d, opts, "size") if d == "predator-prey" else None,
+        "max_steps": domain_setting(d, opts, EPISODE_LIMIT_OPTION[d]),
+    }
+
+
+def _comparable(dest: str, value):
+    if dest == "method":
+        return frozenset(value)
+    if dest == "budget":
+        return frozenset(map(budget_str, value))
+    return value
+
+
+def _shown(dest: str, value) -> str:
+    if value is None:
+        return "not used"
+    if dest == "budget":
+        return " ".join(map(budget_str, value))
+    return " ".join(map(str, value)) if isinstance(value, list) else str(value)
+
+
+def check_resume_flags(args, stored: dict, root: Path) -> None:
+    """UsageError listing every configuration flag given that disagrees with the sweep in ``root``
+    (methods and budgets are compared as sets)."""
+    wrong = [f"{_flag(d)} {_shown(d, getattr(args, d))} (the folder's: {_shown(d, stored[d])})"
+             for d in CONFIG_FLAGS
+             if getattr(args, d) is not None and _comparable(d, getattr(args, d)) != _comparable(d, stored[d])]
+    if wrong:
+        raise UsageError(f"--resume {root}: the folder holds another configuration: {'; '.join(wrong)}; "
+                         "leave these flags out (the manifest holds the configuration) or give its values")
+
+
+def _resume(args) -> tuple[Path, list[RunConfig], int, int]:
+    root = args.resume
+    if args.out is not None:
+        raise UsageError(f"--resume {root} continues the sweep in its own folder; --out cannot be combined with it")
+    if not root.is_dir():
+        raise UsageError(f"--resume {root}: no such folder")
+    try:
+        manifest = results.read_manifest(root)
+    except ValueError as exc:
+        raise UsageError(f"--resume {exc}") from None
+    configs, runs, seed = manifest_plan(root, manifest)
+    check_resume_flags(args, stored_flags(configs, runs, seed), root)
+    return root, configs, runs, seed
+
+
+# -- checks before anything is created --------------------------------------------------------------
+def _check_new_out(root: Path) -> None:
+    """A new results folder must not exist, or be an empty folder."""
+    if not root.exists():
+        return
+    if not root.is_dir():
+        raise UsageError(f"--out {root} is a file; give a new or empty folder")
+    if (root / "manifest.json").exists():
+        raise UsageError(f"--out {root} already holds results; use --resume {root} or another --out")
+    n = sum(1 for _ in root.iterdir())
+    if n:
+        raise UsageError(f"--out {root} is a folder of other files ({plural(n, 'entry', 'entries')}, no manifest.json); "
+                         "results would mix with them: give a new or empty folder")
+
+
 def _check_writable(folder: Path) -> None:
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -174,71 +323,116 @@ def _check_writable(folder: Path) -> None:
         probe.write_text("")
         probe.unlink()
     except OSError as exc:
-        raise UsageError(f"--out {folder} is not writable ({exc.strerror or exc})") from None
+        raise UsageError(f"{folder} is not writable ({exc.strerror or exc})") from None
 
 
+def _check_run_options(args) -> None:
+    """Flags that do not change the configurations: backend, address, recording, saved team."""
+    from .experiment.sweep import ray_installed
+
+    if args.address is not None and args.backend != "ray":
+        raise UsageError("--address joins a Ray cluster and needs --backend ray")
+    if args.backend == "ray" and not ray_installed():
+        raise UsageError("--backend ray needs the ray extra: pip install 'hfo_sim[ray]'")
+    if args.record_evals is not None and args.record == "none":
+        raise UsageError("--record-evals selects evaluations to record; give --record goals, eval or all")
+    if args.record == "eval" and args.record_evals == 0:
+        raise UsageError("--record eval with --record-evals 0 would record nothing; give --record-evals 1 or more")
+    if args.save_agents is not None:
+        check_output_file(args.save_agents, "--save-agents")
+
+
+def _record_evals(args) -> int:
+    """``--record-evals``, default 1 (every evaluation)."""
+    return 1 if args.record_evals is None else args.record_evals
+
+
+def recorded_evaluations(configs: list[RunConfig], runs: int, record_evals: int) -> int:
+    """Evaluation episodes a sweep's recordings may hold (all of them are goals at worst)."""
+    if record_evals == 0:
+        return 0
+    return runs * sum(c.episodes // c.eval_every // record_evals * c.eval_episodes for c in configs)
+
+
+def _warn_recording_size(args, configs, runs) -> None:
+    if args.record not in ("goals", "eval"):
+        return
+    n = recorded_evaluations(configs, runs, _record_evals(args))
+    if n <= RECORD_WARN_EPISODES:
+        return
+    size = (f" (HFO: about {n * HFO_RECORDED_EPISODE_BYTES / 1e6:,.0f} MB if they all were)"
+            if configs[0].domain == "hfo" else "")
+    print(f"{PROG}: warning: --record {args.record} may record up to {n:,} evaluation episodes{size}; "
+          "--record-evals N records every N-th evaluation only, --record-evals 0 only training episodes",
+          file=sys.stderr)
+
+
+# -- the command ---------------------------------------------------------------------------------------
 def main(argv=None) -> int:
-    try:
-        return _main(argv)
-    except UsageError as exc:
-        print(f"hfo_sim.train: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("hfo_sim.train: interrupted; finished runs are kept, continue with --resume", file=sys.stderr)
-        return 130
+    return run_main(PROG, _main, argv, interrupted="interrupted before any run started")
 
 
 def _main(argv) -> int:
-    parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:   # --help
-        return int(exc.code or 0)
-    configs = configs_from_args(args)
+    args = build_parser().parse_args(argv)
     from .experiment import sweep
 
-    workers = args.workers or sweep.default_workers()
     if args.resume is not None:
-        root = args.resume
-        if not root.is_dir():
-            raise UsageError(f"--resume {root}: no such folder")
-        try:
-            manifest = results.read_manifest(root)
-        except ValueError as exc:
-            raise UsageError(f"--resume {exc}") from None
-        expected = [c.to_dict() for c in configs]
-        if manifest.get("configs") != expected or manifest.get("runs") != args.runs or manifest.get("seed") != args.seed:
-            raise UsageError(f"--resume {root}: the folder holds another configuration "
-                             f"(its command: {' '.join(manifest.get('argv', []))}); give the same flags")
+        root, configs, runs, seed = _resume(args)
+        _check_run_options(args)
         _check_writable(root)
     else:
-        root = args.out or Path("runs") / _dt.datetime.now().strftime(f"{args.domain}-%Y%m%d-%H%M%S")
-        if root.exists() and (root / "manifest.json").exists():
-            raise UsageError(f"--out {root} already holds results; use --resume {root} or another --out")
+        configs = configs_from_args(args)
+        runs, seed = _value(args, "runs"), _value(args, "seed")
+        _check_run_options(args)
+        root = args.out or Path("runs") / _dt.datetime.now().strftime(f"{configs[0].domain}-%Y%m%d-%H%M%S")
+        _check_new_out(root)
+        _warn_recording_size(args, configs, runs)
         _check_writable(root)
         results.write_manifest(root, {
-            "configs": [c.to_dict() for c in configs], "runs": args.runs, "seed": args.seed,
-            "domain": args.domain, "argv": ["python", "-m", "hfo_sim.train", *(argv if argv is not None else sys.argv[1:])],
+            "configs": [c.to_dict() for c in configs], "runs": runs, "seed": seed,
+            "domain": configs[0].domain, "argv": ["python", "-m", PROG, *(argv if argv is not None else sys.argv[1:])],
             "versions": package_versions(), "created": _dt.datetime.now().isoformat(timespec="seconds"),
-            "seeds": {c.config_id: [sweep.run_seed(args.seed, c, r) for r in range(args.runs)] for c in configs},
+            "seeds": {c.config_id: [sweep.run_seed(seed, c, r) for r in range(runs)] for c in configs},
         })
-    tasks = sweep.plan(configs, args.runs, args.seed)
-    proto = PROTOCOLS[args.domain]
-    print(f"hfo_sim.train: {len(configs)} configuration(s) x {args.runs} run(s) on {args.domain}, "
-          f"{configs[0].episodes} episodes each, {workers} worker(s); results in {root}", flush=True)
+    try:
+        return _run(args, root, configs, runs, seed)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; finished runs are kept, continue with --resume {root}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except OSError as exc:           # e.g. a full disk while writing the report
+        print(f"{PROG}: error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def _run(args, root: Path, configs: list[RunConfig], runs: int, seed: int) -> int:
+    from .experiment import sweep
+
+    tasks = sweep.plan(configs, runs, seed)
+    todo = sweep.unfinished(tasks, root)
+    workers = sweep.worker_count(args.workers or sweep.default_workers(), len(todo))
+    domain = configs[0].domain
+    to_do = "" if len(todo) == len(tasks) else f" ({len(todo)} still to do)"
+    print(f"{PROG}: {plural(len(configs), 'configuration')} x {plural(runs, 'run')}{to_do} on {domain}, "
+          f"{configs[0].episodes:,} episodes each, {plural(workers, 'worker')}; results in {root}", flush=True)
     outcomes = sweep.run_sweep(tasks, root, workers, backend=args.backend, address=args.address,
-                               metric=proto["metric"], quiet=args.quiet, record=args.record,
-                               save_agents=args.save_agents)
+                               metric=PROTOCOLS[domain]["metric"], quiet=args.quiet, record=args.record,
+                               save_agents=args.save_agents, record_evals=_record_evals(args))
     failed = [o for o in outcomes if not o.ok]
+    if args.record != "none":
+        files = sorted((root / "recordings").rglob("*.rrd"))
+        print(f"recordings: {plural(len(files), 'file')} in {root / 'recordings'}")
     if not args.no_report and results.finished_runs(root):
         from . import report
 
-        summary = report.make_report(root)
-        print(f"report: {summary}")
+        try:
+            print(f"report: {report.make_report(root)}")
+        except ValueError as exc:
+            print(f"{PROG}: the report could not be written: {one_line(exc)}", file=sys.stderr)
+            failed.append(exc)
     n_done = len(results.finished_runs(root))
-    print(f"hfo_sim.train: {n_done}/{len(tasks)} runs finished" + (f", {len(failed)} failed" if failed else ""))
-    return 0 if n_done == len(tasks) and not failed else 1
+    print(f"{PROG}: {n_done}/{plural(len(tasks), 'run')} finished" + (f", {len(failed)} failed" if failed else ""))
+    return 0 if n_done == len(tasks) and not failed else EXIT_FAILED
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    exit_process(main())

@@ -165,7 +165,7 @@ def test_record_all_logs_sharing_events_into_the_replay(tmp_path, monkeypatch):
     out = tmp_path / "rec"
     assert _train("--domain", "spread", "--method", "psaf", "--runs", "1", "--out", str(out), "--no-report",
                   "--record", "all", "--episodes", "60", "--eval-every", "30", "--eval-episodes", "2") == 0
-    (rrd,) = list((tmp_path / "recordings" / "rec").rglob("*.rrd"))
+    (rrd,) = list((out / "recordings").rglob("*.rrd"))
     episodes = read_episodes(rrd)
     assert len(episodes) == 60 + 2 * 2                   # training and evaluation episodes
     (meta, arrays), = results.load_all(out)
@@ -189,3 +189,196 @@ def test_predator_prey_protocol_runs_on_a_5x5_torus_unless_told():
     assert dict(cfg.domain_options) == {"size": 5} and cfg.episodes == 10_000 and cfg.learner == "q"
     (cfg,) = train.configs_from_args(parse(["--domain", "predator-prey", "--grid-size", "10"]))
     assert dict(cfg.domain_options) == {"size": 10}
+
+
+# --- resume from the manifest, output folders ---------------------------------------------------
+
+RESUMABLE = ["--domain", "spread", "--method", "psaf", "multi-iql", "--budget", "inf", "3", "--runs", "2",
+             "--seed", "6", "--workers", "1", "--no-report", *TINY["spread"]]
+
+
+def test_resume_needs_only_the_folder_and_given_flags_must_agree(tmp_path, capsys):
+    full, part = tmp_path / "full", tmp_path / "part"
+    assert _train(*RESUMABLE, "--out", str(full)) == 0
+    assert _train(*RESUMABLE, "--out", str(part)) == 0
+    for path in results.finished_runs(part)[1::2]:          # an interrupted sweep: half its runs missing
+        path.unlink()
+    capsys.readouterr()
+    # flags that agree are accepted: methods and budgets as sets, in any order
+    assert _train("--resume", str(part), "--method", "multi-iql", "psaf", "--budget", "3", "inf",
+                  "--domain", "spread", "--runs", "2", "--no-report") == 0
+    _assert_same_results(full, part)
+    results.finished_runs(part)[0].unlink()
+    assert _train("--resume", str(part), "--no-report") == 0          # the folder alone is enough
+    _assert_same_results(full, part)
+    capsys.readouterr()
+    assert _train("--resume", str(part), "--episodes", "80", "--method", "psaf") == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "--episodes 80 (the folder's: 40)" in line and "--method psaf (the folder's: psaf multi-iql)" in line
+
+
+def test_resume_accepts_domain_settings_given_at_their_default(tmp_path, capsys):
+    out = tmp_path / "pp"
+    assert _train("--domain", "predator-prey", "--runs", "1", "--out", str(out), "--no-report",
+                  "--episodes", "4", "--eval-every", "2", "--max-steps", "300") == 0
+    results.finished_runs(out)[0].unlink()
+    assert _train("--resume", str(out), "--grid-size", "5", "--max-steps", "300", "--no-report") == 0
+    assert _train("--resume", str(out), "--grid-size", "6", "--no-report") == 2
+    assert "--grid-size 6 (the folder's: 5)" in capsys.readouterr().err
+
+
+def test_resume_and_out_together_are_refused(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert _train(*TINY["spread"], "--domain", "spread", "--out", str(out), "--no-report") == 0
+    capsys.readouterr()
+    assert _train("--resume", str(out), "--out", str(tmp_path / "elsewhere")) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "--out cannot be combined with it" in line and not (tmp_path / "elsewhere").exists()
+
+
+def test_out_into_a_folder_of_other_files_is_refused(tmp_path, capsys):
+    other = tmp_path / "papers"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    assert _train("--domain", "spread", "--out", str(other), *TINY["spread"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "is a folder of other files" in line
+    assert sorted(p.name for p in other.iterdir()) == ["notes.txt"]            # nothing was added
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert _train("--domain", "spread", "--out", str(empty), "--no-report", *TINY["spread"]) == 0
+
+
+@pytest.mark.parametrize("content, needle", [
+    ("[1, 2, 3]", "not a manifest of hfo_sim.train (a JSON list, expected an object)"),
+    ('{"configs": [', "not a readable manifest (JSONDecodeError"),
+    ('{"configs": 3, "runs": 1, "seed": 0}', "not a manifest of hfo_sim.train (TypeError"),
+])
+def test_a_bad_manifest_is_one_line_naming_the_file(tmp_path, capsys, content, needle):
+    from hfo_sim import report
+
+    out = tmp_path / "r"
+    assert _train("--domain", "spread", "--out", str(out), "--no-report", *TINY["spread"]) == 0
+    (out / "manifest.json").write_text(content)
+    capsys.readouterr()
+    assert _train("--resume", str(out)) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert str(out / "manifest.json") in line and needle in line
+    if "configs" not in content or content.startswith('{"configs": ['):
+        assert report.main([str(out)]) == 2
+        (line,) = capsys.readouterr().err.strip().splitlines()
+        assert str(out / "manifest.json") in line and needle in line
+
+
+# --- validation before anything is created ------------------------------------------------------
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--attackers", "9"], "--attackers must be an int in [1, 4], got 9"),
+    (["--domain", "predator-prey", "--grid-size", "1"], "--grid-size must be an int in [3, 100], got 1"),
+    (["--domain", "predator-prey", "--grid-size", "2"], "--grid-size must be an int in [3, 100], got 2"),
+    (["--domain", "predator-prey", "--grid-size", "100000"], "--grid-size must be an int in [3, 100]"),
+    (["--domain", "spread", "--eval-episodes", "0"], "--eval-episodes 0 is only allowed for predator-prey"),
+    (["--runs", "99999999999"], "--runs must be an int in [1, 10,000]"),
+    (["--episodes", "999999999999"], "--episodes must be an int in [1, 1,000,000]"),
+    (["--eval-episodes", "10000000"], "--eval-episodes must be an int in [0, 100,000]"),
+    (["--max-steps", "10000000"], "--max-steps must be an int in [1, 100,000]"),
+    (["--workers", "100000"], "--workers must be an int in [1, 256]"),
+    (["--address", "127.0.0.1:6379"], "--address joins a Ray cluster and needs --backend ray"),
+    (["--record-evals", "5"], "--record-evals selects evaluations to record"),
+    (["--record", "eval", "--record-evals", "0"], "would record nothing"),
+    (["--offense", "3"], "is --attackers"),
+])
+def test_bad_input_is_refused_at_parse_time_before_anything_is_created(tmp_path, capsys, argv, needle):
+    out = tmp_path / "never"
+    assert train.main([*argv, "--out", str(out)]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith("hfo_sim.train: error: ") and needle in line, line
+    assert not out.exists()
+
+
+def test_help_states_the_upper_limits(capsys):
+    assert train.main(["--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    for limit in ("1 to 1,000,000", "1 to 10,000", "0 to 100,000", "3 to 100", "1 to 4", "1 to 256"):
+        assert limit in text, limit
+
+
+def test_ray_backend_without_the_extra_is_refused_before_anything_is_created(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "ray", None)          # as if the ray extra were not installed
+    out = tmp_path / "never"
+    assert train.main(["--backend", "ray", "--out", str(out), *TINY["spread"], "--domain", "spread"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "--backend ray needs the ray extra: pip install 'hfo_sim[ray]'" in line and not out.exists()
+
+
+# --- recordings ------------------------------------------------------------------------------------
+
+def test_recordings_of_two_sweeps_never_share_a_path(tmp_path, monkeypatch, capsys):
+    from hfo_sim.replay import read_episodes
+
+    monkeypatch.chdir(tmp_path)
+    roots = [tmp_path / "a" / "sweep", tmp_path / "b" / "sweep"]          # the same folder name
+    for root, seed in zip(roots, ("1", "2")):
+        assert _train("--domain", "spread", "--out", str(root), "--seed", seed, "--record", "all", "--no-report",
+                      *TINY["spread"]) == 0
+        assert f"recordings: 1 file in {root / 'recordings'}" in capsys.readouterr().out
+    files = [root / "recordings" / "psaf_binf" / "run_0000.rrd" for root in roots]
+    seeds = [{e["seed"] for e in read_episodes(f)} for f in files]
+    assert len(seeds[0]) == len(seeds[1]) == 1 and seeds[0] != seeds[1]
+    assert not (tmp_path / "recordings").exists()
+
+
+def test_record_evals_selects_every_nth_evaluation_or_none(tmp_path):
+    from hfo_sim.replay import read_episodes
+
+    args = ["--domain", "spread", "--episodes", "80", "--eval-every", "20", "--eval-episodes", "2",
+            "--record", "all", "--no-report"]
+    for n, expected in (("2", [40, 80]), ("0", [])):
+        out = tmp_path / f"every{n}"
+        assert _train(*args, "--record-evals", n, "--out", str(out)) == 0
+        (rrd,) = (out / "recordings").rglob("*.rrd")
+        eps = read_episodes(rrd)
+        assert sorted({e["episode"] for e in eps if e["phase"] == "eval"}) == expected
+        assert [e["episode"] for e in eps if e["phase"] == "train"] == list(range(80))
+
+
+def test_record_goals_on_the_default_protocol_warns_of_its_size(capsys):
+    parse = train.build_parser().parse_args
+    configs = train.configs_from_args(parse([]))
+    assert train.recorded_evaluations(configs, 1, 1) == 500 * 100     # HFO: 100 episodes every 20 of 10,000
+    train._warn_recording_size(parse(["--record", "goals"]), configs, 1)
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "may record up to 50,000 evaluation episodes" in line and "--record-evals N" in line
+    assert "--record-evals 0 only training episodes" in line and "MB" in line
+    train._warn_recording_size(parse(["--record", "goals", "--record-evals", "50"]), configs, 1)
+    assert capsys.readouterr().err == ""                                # 1,000 episodes: no warning
+
+
+# --- files -----------------------------------------------------------------------------------------
+
+def test_every_file_respects_the_umask(tmp_path):
+    out = tmp_path / "u"
+    old = os.umask(0o027)
+    try:
+        assert _train("--domain", "spread", "--out", str(out), "--save-agents", str(tmp_path / "team.npz"),
+                      "--workers", "1", *TINY["spread"]) == 0
+    finally:
+        os.umask(old)
+    files = [p for p in [*out.rglob("*"), tmp_path / "team.npz"] if p.is_file()]
+    names = {p.name for p in files}
+    assert {"manifest.json", "run_0000.npz", "team.npz", "curves.csv", "summary.md", "pairwise_tests.csv"} <= names
+    assert any(p.suffix == ".png" for p in files)
+    assert {p.name: oct(p.stat().st_mode & 0o777) for p in files} == {p.name: "0o640" for p in files}
+
+
+def test_csvs_have_a_header_without_rows_and_lf_line_endings(tmp_path):
+    pd = pytest.importorskip("pandas")
+    out = tmp_path / "one"
+    assert _train("--domain", "spread", "--out", str(out), *TINY["spread"]) == 0      # one method: no test
+    tests = pd.read_csv(out / "report" / "pairwise_tests.csv")
+    assert tests.empty and {"method_a", "method_b", "p", "verdict", "better"} <= set(tests.columns)
+    events = pd.read_csv(out / "events.csv")                                          # psaf shared nothing yet?
+    assert {"config_id", "method", "budget", "run"} <= set(events.columns)
+    for csv_file in [*out.glob("*.csv"), *(out / "report").glob("*.csv")]:
+        data = csv_file.read_bytes()
+        assert b"\r" not in data and data.endswith(b"\n"), csv_file.name
