@@ -14,13 +14,18 @@ into ``RESULTS_DIR/report`` unless ``--out`` says otherwise:
   its sharing events over the visit counts of partaker and sharer (the PSAF
   paper's visit-count figures);
 
-and rebuilds the sweep's tidy CSVs (``results.write_tidy_csvs``).
+and rebuilds the sweep's tidy CSVs (``results.write_tidy_csvs``) in ``RESULTS_DIR``, or in
+``--out`` when it is given: then nothing is written into ``RESULTS_DIR`` (an archived,
+read-only results folder can be reported). Every CSV has its header, also without rows,
+and LF line endings.
 
 Definitions (units are those of the metric: HFO GP in %, HFO TG in cycles,
 Predator-Prey TG in steps, Spread ARS unitless; episodes are training episodes):
 
 - Mean curve: at every evaluation point the mean over runs, ignoring NaN (HFO TG
-  is NaN at a point where no evaluation episode scored). Band: the 95% Student-t
+  is NaN at a point where no evaluation episode scored). Band (labelled "95% t" in the
+  figures, clipped to the values the metric can take: GP [0, 100], TG [0, the episode
+  limit], ARS [-1, 1]; budget spent [0, budget]): the 95% Student-t
   confidence interval of that mean, half-width ``t_{0.975, n-1} * s / sqrt(n)``
   with ``s`` the sample standard deviation (n-1 degrees of freedom) and ``n`` the
   runs with a value there; fewer than 2 runs give no band. (The reference HFO
@@ -39,26 +44,25 @@ Predator-Prey TG in steps, Spread ARS unitless; episodes are training episodes):
   t-test (``scipy.stats.ttest_ind(equal_var=False)``) on the runs' per-run statistic
   at alpha = 0.05, as the PSAF paper's "significant" (a t-test on the areas). Fewer
   than 2 runs on a side, or no variance on both, gives "n/a". "better" names the
-  method with the better mean (``HIGHER_IS_BETTER`` of the metric).
+  method with the better mean (``HIGHER_IS_BETTER`` of the metric) only when the
+  difference is significant; it is empty otherwise.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
-import sys
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 from scipy import stats
 
-from hfo_sim.cli import Parser, UsageError
+from hfo_sim.cli import Parser, UsageError, exit_process, plural, run_main
 from hfo_sim.experiment import results
-from hfo_sim.experiment.config import HIGHER_IS_BETTER, METHODS, PROTOCOLS, parse_budget
+from hfo_sim.experiment.config import HIGHER_IS_BETTER, METHODS, PROTOCOLS, metric_range, parse_budget
 
 CI_LEVEL = 0.95
 ALPHA = 0.05
@@ -68,6 +72,11 @@ POINTMEAN_METRICS = frozenset({("hfo", "tg")})
 #: When no ``--zoom-from`` is given the zoomed plots start at this fraction of the evaluation points.
 DEFAULT_ZOOM_FRACTION = 0.75
 VISIT_COLUMNS = ("partaker_n_visit", "sharer_n_visit", "partaker_m_visit", "sharer_m_visit")
+#: The unit of each metric; an AUC (unit spacing per evaluation point) is in this unit x evaluation points.
+METRIC_UNITS = {("hfo", "gp"): "%", ("hfo", "tg"): "cycles", ("predator-prey", "tg"): "steps",
+                ("spread", "ars"): "reward"}
+#: How the figures name the shaded band around a mean curve.
+BAND_LABEL = "band: 95% t interval of the mean"
 METRIC_LABELS = {
     ("hfo", "gp"): "GP: goal percentage (%)",
     ("hfo", "tg"): "TG: cycles to goal",
@@ -92,6 +101,7 @@ class ConfigRuns:
     budget: float
     metrics: tuple[str, ...]
     eval_episode: np.ndarray
+    domain_options: tuple = ()
     runs: list[int] = field(default_factory=list)
     curves: dict[str, np.ndarray] = field(default_factory=dict)
     spent_give: np.ndarray | None = None
@@ -172,7 +182,8 @@ def group_runs(loaded: list[tuple[dict, dict[str, np.ndarray]]]) -> list[ConfigR
         key = (domain, meta["config_id"])
         g = groups.get(key)
         if g is None:
-            g = groups[key] = ConfigRuns(domain, meta["config_id"], method, budget, metrics, eval_episode)
+            options = tuple(tuple(p) for p in cfg.get("domain_options", ()))
+            g = groups[key] = ConfigRuns(domain, meta["config_id"], method, budget, metrics, eval_episode, options)
             g.curves = {m: [] for m in metrics}
             g.spent_give, g.spent_ask = [], []
         elif metrics != g.metrics or not np.array_equal(eval_episode, g.eval_episode) \
@@ -284,7 +295,7 @@ class PairTest:
     t: float
     p: float
     verdict: str     # "significant", "not significant" or "n/a"
-    better: str      # the method with the better mean, "tie" or "n/a"
+    better: str      # the method with the better mean when the difference is significant, else ""
 
 
 def welch_test(a, b) -> tuple[float, float] | None:
@@ -325,11 +336,8 @@ def pairwise_tests(configs: list[ConfigRuns]) -> list[PairTest]:
                     else:
                         t, p = res
                         verdict = "significant" if p < ALPHA else "not significant"
-                    if na == 0 or nb == 0:
-                        better = "n/a"
-                    elif ma == mb:
-                        better = "tie"
-                    else:
+                    better = ""
+                    if verdict == "significant":
                         a_better = (ma > mb) == HIGHER_IS_BETTER.get(m, True)
                         better = ca.method if a_better else cb.method
                     out.append(PairTest(domain, budget_label(budget), m, statistic_kind(domain, m),
@@ -358,27 +366,53 @@ def _budget_title(budget: float) -> str:
     return "b_ask = b_give = " + ("∞" if budget == math.inf else f"{int(budget):,}")
 
 
-def plot_curves(group: list[ConfigRuns], metric: str, path: Path, zoom_from: float | None = None) -> Path:
-    """Mean learning curves with 95% bands of every method of one (domain, budget).
+def statistic_unit(domain: str, metric: str) -> str:
+    """The unit of a metric's per-run statistic: an AUC's is the metric's unit x evaluation points."""
+    unit = METRIC_UNITS.get((domain, metric), "metric units")
+    return unit if statistic_kind(domain, metric) == "pointmean" else f"{unit} x evaluation points"
 
-    With ``zoom_from`` (an episode) the x-range starts there and the y-range is fitted to the
-    curves and bands from that episode on."""
+
+def clipped_band(mean: np.ndarray, half: np.ndarray, low: float, high: float) -> tuple[np.ndarray, np.ndarray]:
+    """The interval ``mean ± half`` clipped to the values the metric can take, [low, high]."""
+    return np.clip(mean - half, low, high), np.clip(mean + half, low, high)
+
+
+def _draw_mean_and_band(ax, x, runs_curves: np.ndarray, label: str, low: float, high: float):
+    """One mean curve over runs and its clipped 95% band; returns (mean, band low, band high)."""
+    mean, half, _ = curve_band(runs_curves)
+    (line,) = ax.plot(x, mean, label=label, linewidth=1.4)
+    lo, hi = clipped_band(mean, half, low, high)
+    if np.isfinite(half).any():
+        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
+    return mean, lo, hi
+
+
+def _legend_with_band(ax) -> None:
+    from matplotlib.patches import Patch
+
+    handles, labels = ax.get_legend_handles_labels()
+    handles.append(Patch(color="grey", alpha=0.3, linewidth=0))
+    labels.append(BAND_LABEL)
+    ax.legend(handles, labels, loc="best", fontsize="small")
+
+
+def curves_figure(group: list[ConfigRuns], metric: str, zoom_from: float | None = None):
+    """The figure of :func:`plot_curves` (matplotlib Figure, not saved)."""
     fig = _figure()
     ax = fig.add_subplot()
     lo, hi = math.inf, -math.inf
+    dom = group[0].domain
     for cr in group:
         x = cr.eval_episode
-        mean, half, _ = curve_band(cr.curves[metric])
-        (line,) = ax.plot(x, mean, label=f"{cr.method} (n={cr.n_runs})", linewidth=1.4)
-        if np.isfinite(half).any():
-            ax.fill_between(x, mean - half, mean + half, color=line.get_color(), alpha=0.2, linewidth=0)
+        low, high = metric_range(dom, metric, cr.domain_options)
+        mean, band_lo, band_hi = _draw_mean_and_band(ax, x, cr.curves[metric], f"{cr.method} (n={cr.n_runs})",
+                                                     low, high)
         if zoom_from is not None:
             sel = x >= zoom_from
-            band = np.concatenate([mean[sel], (mean - half)[sel], (mean + half)[sel]])
+            band = np.concatenate([mean[sel], band_lo[sel], band_hi[sel]])
             band = band[np.isfinite(band)]
             if len(band):
                 lo, hi = min(lo, band.min()), max(hi, band.max())
-    dom = group[0].domain
     ax.set_xlabel("training episodes")
     ax.set_ylabel(_metric_label(dom, metric))
     title = f"{dom}: {metric.upper()}, {_budget_title(group[0].budget)}"
@@ -391,28 +425,35 @@ def plot_curves(group: list[ConfigRuns], metric: str, path: Path, zoom_from: flo
         title += f" (from episode {zoom_from:g})"
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
-    return _save(fig, path)
+    _legend_with_band(ax)
+    return fig
+
+
+def plot_curves(group: list[ConfigRuns], metric: str, path: Path, zoom_from: float | None = None) -> Path:
+    """Mean learning curves with 95% Student-t bands (clipped to the metric's range) of every method
+    of one (domain, budget).
+
+    With ``zoom_from`` (an episode) the x-range starts there and the y-range is fitted to the
+    curves and bands from that episode on."""
+    return _save(curves_figure(group, metric, zoom_from), path)
 
 
 def plot_budget(group: list[ConfigRuns], path: Path) -> Path:
-    """Mean ``spent_give`` per agent over training episodes, one line per method of one (domain, budget)."""
+    """Mean ``spent_give`` per agent over training episodes, one line per method of one (domain, budget),
+    with 95% bands clipped to [0, budget]."""
     fig = _figure()
     ax = fig.add_subplot()
+    budget = group[0].budget
     for cr in group:
-        per_run = cr.spent_give.mean(axis=2)          # (R, P): mean over agents
-        mean, half, _ = curve_band(per_run)
-        (line,) = ax.plot(cr.eval_episode, mean, label=f"{cr.method} (n={cr.n_runs})", linewidth=1.4)
-        if np.isfinite(half).any():
-            ax.fill_between(cr.eval_episode, mean - half, mean + half, color=line.get_color(), alpha=0.2,
-                            linewidth=0)
-    if group[0].budget != math.inf:
-        ax.axhline(group[0].budget, color="grey", linestyle="--", linewidth=1, label="budget")
+        _draw_mean_and_band(ax, cr.eval_episode, cr.spent_give.mean(axis=2), f"{cr.method} (n={cr.n_runs})",
+                            0.0, budget)
+    if budget != math.inf:
+        ax.axhline(budget, color="grey", linestyle="--", linewidth=1, label="budget")
     ax.set_xlabel("training episodes")
     ax.set_ylabel("b_give spent per agent")
-    ax.set_title(f"{group[0].domain}: budget spent, {_budget_title(group[0].budget)}")
+    ax.set_title(f"{group[0].domain}: budget spent, {_budget_title(budget)}")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+    _legend_with_band(ax)
     return _save(fig, path)
 
 
@@ -480,17 +521,14 @@ def _pm(mean: float, half: float, digits: int = 3) -> str:
     return _fmt(mean, digits) if math.isnan(half) else f"{_fmt(mean, digits)} ± {_fmt(half, digits)}"
 
 
-def _write_csv(path: Path, rows: list[dict]) -> None:
-    cols: list[str] = []
+def _write_csv(path: Path, rows: list[dict], columns: list[str] | None = None) -> None:
+    """One row per dict; the header is ``columns`` (default: every key in order of appearance), written
+    also when there are no rows. Floats at full precision (``repr``)."""
+    cols: list[str] = list(columns or [])
     for r in rows:
         cols.extend(k for k in r if k not in cols)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols, restval="")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
-    os.replace(tmp, path)
+    body = [[(repr(r[k]) if isinstance(r[k], float) else r[k]) if k in r else "" for k in cols] for r in rows]
+    results.write_csv(path, cols, body)
 
 
 def _p_text(p: float) -> str:
@@ -505,9 +543,12 @@ def _markdown(root: Path, manifest: dict, configs: list[ConfigRuns], rows: list[
     if manifest.get("command"):
         cmd = manifest["command"]
         lines += [f"Command: `{' '.join(cmd) if isinstance(cmd, list) else cmd}`", ""]
-    lines += [f"{len(configs)} configurations, {sum(c.n_runs for c in configs)} finished runs. "
+    lines += [f"{plural(len(configs), 'configuration')}, "
+              f"{plural(sum(c.n_runs for c in configs), 'finished run')}. "
               "Intervals are 95% Student-t (n-1 dof) over runs; AUC is the trapezoid rule over the "
-              "evaluation points at unit spacing"
+              "evaluation points at unit spacing, so its unit is the metric's times evaluation points "
+              "(e.g. GP AUC in % x evaluation points); `better` names a method only where the difference "
+              f"is significant (alpha = {ALPHA})"
               + ("; HFO TG (NaN where no goal) is summarised by the mean over evaluation points with a "
                  "value instead of an AUC" if any(c.domain == "hfo" and "tg" in c.metrics for c in configs) else "")
               + ". Budget spent is `spent_give` at the end of training; events are sharing events per run.", ""]
@@ -517,7 +558,8 @@ def _markdown(root: Path, manifest: dict, configs: list[ConfigRuns], rows: list[
         head = ["config", "method", "budget", "runs"]
         for m in metrics:
             kind = statistic_kind(domain, m)
-            head += [f"{m.upper()} {'AUC' if kind == 'auc' else 'mean over points'}", f"{m.upper()} final"]
+            head += [f"{m.upper()} {'AUC' if kind == 'auc' else 'mean over points'} ({statistic_unit(domain, m)})",
+                     f"{m.upper()} final"]
         head += ["b_give spent (team)", "b_give spent per agent", "events / run"]
         lines += [f"## {domain}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in drows:
@@ -586,6 +628,7 @@ def make_report(root, out=None, zoom_from: float | None = None) -> Path:
             if zoom_from >= last:
                 raise ValueError(f"zoom_from {zoom_from:g} is not allowed; the last evaluation episode of "
                                  f"{domain} is {last}, so use a training episode below it")
+    out_given = out
     out = Path(out) if out is not None else root / "report"
     out.mkdir(parents=True, exist_ok=True)
 
@@ -620,12 +663,9 @@ def make_report(root, out=None, zoom_from: float | None = None) -> Path:
                  plot_visits(c, out / f"{c.domain}_{c.config_id}_visits.png")))
 
     _write_csv(out / "summary.csv", rows)
-    _write_csv(out / "pairwise_tests.csv", [vars(t) for t in tests])
-    md = out / "summary.md"
-    tmp = md.with_name(f".{md.name}.tmp")
-    tmp.write_text(_markdown(root, manifest, configs, rows, tests, figures, out))
-    os.replace(tmp, md)
-    results.write_tidy_csvs(root)
+    _write_csv(out / "pairwise_tests.csv", [vars(t) for t in tests], [f.name for f in fields(PairTest)])
+    results.atomic_write_text(out / "summary.md", _markdown(root, manifest, configs, rows, tests, figures, out))
+    results.write_tidy_csvs(root, dest=root if out_given is None else out)
     return out
 
 
@@ -686,22 +726,26 @@ def _episode(text: str) -> float:
 
 def main(argv=None) -> int:
     """``python -m hfo_sim.report RESULTS_DIR [--out DIR] [--zoom-from EPISODE]``; 0 on success, 2 on bad input."""
+    return run_main("hfo_sim.report", _main, argv)
+
+
+def _main(argv) -> int:
     parser = Parser(prog="python -m hfo_sim.report",
-                     description="Tables, tests and figures of a results folder of hfo_sim.train.")
+                    description="Tables, tests and figures of a results folder of hfo_sim.train.")
     parser.add_argument("results_dir", help="the results folder (holds manifest.json and runs/)")
-    parser.add_argument("--out", default=None, help="output folder (default: RESULTS_DIR/report)")
+    parser.add_argument("--out", default=None,
+                        help="output folder for the report and the tidy CSVs; nothing is then written into "
+                             "RESULTS_DIR (default: RESULTS_DIR/report, the tidy CSVs into RESULTS_DIR)")
     parser.add_argument("--zoom-from", type=_episode, default=None, metavar="EPISODE",
                         help="first training episode of the zoomed learning-curve plots")
+    args = parser.parse_args(argv)
     try:
-        args = parser.parse_args(argv)
         out = make_report(args.results_dir, args.out, zoom_from=args.zoom_from)
-    except (UsageError, ValueError, TypeError, OSError) as exc:
-        msg = " ".join(str(exc).split())
-        print(f"hfo_sim.report: error: {msg}", file=sys.stderr)
-        return 2
+    except (ValueError, TypeError, OSError) as exc:
+        raise UsageError(str(exc)) from None
     print(out / "summary.md")
     return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    exit_process(main())

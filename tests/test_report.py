@@ -258,7 +258,8 @@ def test_pairwise_tests_welch_p_verdict_and_better(sweep):
     t = by[("150", "gp", "psaf", "adhoctd")]
     et, ep = hand_welch(GP_AUC["psaf_b150"], GP_AUC["adhoctd_b150"])
     assert float(t["t"]) == pytest.approx(et, rel=1e-9) and float(t["p"]) == pytest.approx(ep, rel=1e-7)
-    assert t["verdict"] == ("significant" if ep < 0.05 else "not significant") and t["better"] == "psaf"
+    assert t["verdict"] == ("significant" if ep < 0.05 else "not significant")
+    assert t["better"] == ("psaf" if ep < 0.05 else "")          # named only when significant
     t = by[("inf", "gp", "psaf", "adhoctd")]
     et, ep = hand_welch(GP_AUC["psaf_binf"], GP_AUC["adhoctd_binf"])
     assert float(t["p"]) == pytest.approx(ep, rel=1e-7)
@@ -267,10 +268,10 @@ def test_pairwise_tests_welch_p_verdict_and_better(sweep):
     t = by[("150", "tg", "psaf", "adhoctd")]
     et, ep = hand_welch(TG_POINTMEAN["psaf_b150"], TG_POINTMEAN["adhoctd_b150"])
     assert t["statistic"] == "pointmean" and float(t["p"]) == pytest.approx(ep, rel=1e-7)
-    assert t["better"] == "psaf"  # its TG mean is lower
-    # one Multi-IQL run: no test, but the better mean is still named
+    assert t["better"] == ("psaf" if ep < 0.05 else "")  # its TG mean is lower
+    # one Multi-IQL run: no test, so no better method
     t = by[("150", "gp", "psaf", "multi-iql")]
-    assert t["verdict"] == "n/a" and math.isnan(float(t["p"])) and t["n_b"] == "1" and t["better"] == "psaf"
+    assert t["verdict"] == "n/a" and math.isnan(float(t["p"])) and t["n_b"] == "1" and t["better"] == ""
 
 
 def test_summary_markdown_tables_and_links(sweep):
@@ -281,7 +282,7 @@ def test_summary_markdown_tables_and_links(sweep):
     assert f"| `multi-iql_b150` | multi-iql | 150 | 1 | {15:,.3f} |" in md
     et, ep = hand_welch(GP_AUC["psaf_b150"], GP_AUC["adhoctd_b150"])
     assert f"| 150 | GP | auc | psaf | adhoctd | 3 | 3 |" in md and f"| {et:.3f} | {ep:.4f} |" in md
-    assert "| n/a | n/a | n/a | psaf |" in md
+    assert "| n/a | n/a | n/a |  |" in md
     assert "`hfo_sim.train x`" in md
     links = [line.split("](")[1].rstrip(")") for line in md.splitlines() if line.startswith("- [")]
     assert len(links) == 2 * 4 + 4  # per budget: gp, gp zoom, tg, budget; visits of 4 sharing configs
@@ -347,7 +348,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys):
     bad = results.run_path(tmp_path, "psaf_binf", 0)
     bad.parent.mkdir(parents=True)
     bad.write_bytes(b"not a zip")
-    _fails([str(tmp_path)], capsys, "not a readable run file")
+    _fails([str(tmp_path)], capsys, "not a run file")
     _fails([str(tmp_path), "--zoom-from", "-5"], capsys, "training episode >= 0")
     _fails([], capsys, "results_dir")
     build_spread(tmp_path / "ok")
@@ -373,3 +374,59 @@ def test_module_entry_point_exit_code(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "hfo_sim.report", str(tmp_path / "missing")],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+
+
+# ---------------------------------------------------------------- hardening: output, wording, bands
+
+def _snapshot(root: Path) -> dict:
+    return {str(p.relative_to(root)): (p.is_dir(), p.stat().st_size if p.is_file() else 0, p.stat().st_mtime_ns)
+            for p in root.rglob("*")}
+
+
+def test_report_out_writes_nothing_into_the_results_folder(tmp_path, capsys):
+    root = build_spread(tmp_path / "archived")
+    before = _snapshot(root)
+    out = tmp_path / "elsewhere"
+    assert report.main([str(root), "--out", str(out)]) == 0
+    assert _snapshot(root) == before                       # an archived, read-only folder can be reported
+    for name in ("curves.csv", "budget.csv", "events.csv", "summary.md", "summary.csv"):
+        assert (out / name).is_file(), name
+    assert len(read_csv(out / "curves.csv")) == 2 * len(EPISODES)
+
+
+def test_report_wording_plurals_auc_unit_and_better_only_when_significant(tmp_path, sweep):
+    root = tmp_path / "one"
+    cfg = RunConfig(domain="spread", method="psaf", budget=math.inf, episodes=500)
+    _write(root, cfg, 0, {"ars": SPREAD_ARS[0]}, [5, 7], 2, np.random.default_rng(0))
+    results.write_manifest(root, {"configs": [cfg.to_dict()]})
+    md = (report.make_report(root) / "summary.md").read_text()
+    assert "1 configuration, 1 finished run." in md
+    assert "| ARS AUC (reward x evaluation points) |" in md
+    _, _, _, tests, md = sweep
+    assert "5 configurations, 11 finished runs." in md and "GP AUC (% x evaluation points)" in md
+    assert "TG mean over points (cycles)" in md
+    assert {t["better"] for t in tests if t["verdict"] != "significant"} == {""}
+    assert all(t["better"] in (t["method_a"], t["method_b"]) for t in tests if t["verdict"] == "significant")
+
+
+def _band_limits(fig) -> tuple[float, float]:
+    ys = np.concatenate([path.vertices[:, 1] for coll in fig.axes[0].collections for path in coll.get_paths()])
+    return float(ys.min()), float(ys.max())
+
+
+def test_bands_are_clipped_to_the_metric_range_and_labelled_95_t():
+    gp = report.ConfigRuns("hfo", "psaf_binf", "psaf", math.inf, ("gp",), EPISODES)
+    gp.runs = [0, 1, 2]
+    gp.curves = {"gp": np.array([[0, 0, 0, 90, 100], [0, 30, 0, 100, 100], [0, 0, 60, 100, 80]], float)}
+    _, half, _ = report.curve_band(gp.curves["gp"])
+    assert (report.curve_band(gp.curves["gp"])[0] - half).min() < 0       # the unclipped band leaves [0, 100]
+    fig = report.curves_figure([gp], "gp")
+    low, high = _band_limits(fig)
+    assert low == 0.0 and high == 100.0
+    assert any("95% t" in t.get_text() for t in fig.axes[0].get_legend().get_texts())
+    tg = report.ConfigRuns("predator-prey", "psaf_binf", "psaf", math.inf, ("tg",), EPISODES,
+                           domain_options=(("max_steps", 300), ("size", 5)))
+    tg.runs = [0, 1]
+    tg.curves = {"tg": np.array([[300, 300, 300, 10, 5], [20, 300, 100, 300, 300]], float)}
+    low, high = _band_limits(report.curves_figure([tg], "tg"))
+    assert low == 0.0 and high == 300.0                                   # steps to capture: [0, max_steps]
