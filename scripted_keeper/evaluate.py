@@ -3,7 +3,8 @@
 ``python -m scripted_keeper.evaluate --keeper K --offense O --episodes N --seed S
 [--attackers 3] [--compare K1 K2 ...] [--record goals] [--frames-per-trial 200]``
 
-- keepers ``K``: ``agent2d``, ``line``, ``static`` or ``package.module:ClassName``
+- keepers ``K``: ``agent2d``, ``line``, ``static``, ``package.module:ClassName`` or
+  ``path/to/file.py:ClassName``
   (:func:`scripted_keeper.loading.load_keeper`);
 - offense ``O``: ``random``, ``shoot``, ``scripted`` (:mod:`hfo_sim.policies`) or a team
   ``.npz`` saved by ``python -m hfo_sim.train ... --save-agents PATH`` (its size sets the
@@ -34,7 +35,9 @@ are ints in [0, episodes], rates and interval bounds in [0, 1], p-values in (0, 
 
 Output: a Markdown table (one row per keeper), the pairwise table when several
 keepers run, then the simulated cycles and cycles/s. Bad input: one line on stderr
-naming what was wrong, exit code 2.
+naming what was wrong, exit code 2. A keeper that raises (in play, on import or in its
+constructor) or returns an invalid command is a bug in its code: its traceback (when it
+raised) and one line naming it, exit code 1. Ctrl-C: one line, exit code 130.
 """
 
 from __future__ import annotations
@@ -44,15 +47,16 @@ import math
 import re
 import sys
 import time
+import traceback
 from itertools import combinations
 from pathlib import Path
 
 import numpy as np
 
-from hfo_sim.cli import Parser, UsageError, int_at_least
+from hfo_sim.cli import EXIT_FAILED, Parser, UsageError, exit_process, int_at_least, one_line, run_main
 from hfo_sim.constants import Status
 from scripted_keeper.base import KeeperError, keeper_name
-from scripted_keeper.loading import is_keeper, load_keeper
+from scripted_keeper.loading import is_keeper, load_keeper, raised_by_keeper
 from scripted_keeper.offense import OffenseError, make_offense
 
 __all__ = ["OUTCOMES", "OUTCOME_LABELS", "trial_seeds", "wilson_interval", "mcnemar_exact", "evaluate_keeper",
@@ -340,7 +344,8 @@ def build_parser() -> argparse.ArgumentParser:
                 "goals conceded, catches, out of bounds and timeouts with 95% Wilson intervals; "
                 "--compare tests each pair's goals conceded with McNemar's exact test.")
     p.add_argument("--keeper", default=None,
-                   help="keeper spec: agent2d, line, static or package.module:ClassName (default: agent2d)")
+                   help="keeper spec: agent2d, line, static, package.module:ClassName or path/to/file.py:ClassName "
+                        "(default: agent2d)")
     p.add_argument("--compare", nargs="+", default=None, metavar="K",
                    help="also run these keepers on the same trials (after --keeper, when given) and test each pair")
     p.add_argument("--offense", default="scripted",
@@ -371,6 +376,10 @@ def _main(argv) -> int:
         offense = make_offense(args.offense, args.attackers)
         resolved = [_resolve_keeper(k) for k in keepers]
         HFOGame(offense=offense.n_attackers, frames_per_trial=args.frames_per_trial)   # validates the options
+    except KeeperError as exc:
+        if raised_by_keeper(exc) is not None:      # the plug-in's own code raised: not bad input
+            raise
+        raise UsageError(str(exc)) from None
     except (ValueError, TypeError) as exc:
         raise UsageError(str(exc)) from None
     results, recorded = [], []
@@ -411,17 +420,24 @@ def _main(argv) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    """The CLI; returns the exit code (0, or 2 on bad input with one line on stderr)."""
+def _play(argv) -> int:
+    """:func:`_main`, with a failing keeper reported as a bug in its code: its traceback (when it raised)
+    and one line naming it, exit code 1."""
     try:
         return _main(argv)
-    except SystemExit as exc:      # --help
-        return int(exc.code or 0)
-    except (UsageError, KeeperError) as exc:
-        msg = " ".join(str(exc).split())
-        print(f"{PROG}: error: {msg}", file=sys.stderr)
-        return 2
+    except KeeperError as exc:
+        raised = raised_by_keeper(exc)
+        if raised is not None:
+            traceback.print_exception(raised)
+        print(f"{PROG}: error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def main(argv=None) -> int:
+    """The CLI; returns the exit code: 0; 1 when a keeper raises or returns an invalid command (its
+    traceback, then one line); 2 on bad input (one line on stderr); 130 on Ctrl-C."""
+    return run_main(PROG, _play, argv)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    exit_process(main())

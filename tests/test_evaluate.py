@@ -17,7 +17,7 @@ from hfo_sim.constants import Status
 from hfo_sim.experiment.team import save_team
 from hfo_sim.game import HFOGame
 from scripted_keeper.base import KeeperError
-from scripted_keeper.evaluate import (OUTCOMES, compare_keepers, evaluate_keeper, main, mcnemar_exact,
+from scripted_keeper.evaluate import (OUTCOMES, PROG, compare_keepers, evaluate_keeper, main, mcnemar_exact,
                                       trial_seeds, wilson_interval)
 from scripted_keeper.offense import OffenseError, PolicyOffense, TeamOffense, make_offense
 
@@ -175,7 +175,7 @@ def test_make_offense_policies_and_bad_specs(tmp_path):
         make_offense("shoot", 5)
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip file")
-    with pytest.raises(OffenseError, match="cannot be loaded"):
+    with pytest.raises(OffenseError, match="cannot be used"):
         make_offense(str(bad))
 
 
@@ -300,8 +300,8 @@ def test_printed_table_parses_and_matches_the_api(capsys):
 @pytest.mark.parametrize("argv,needle", [
     (["--keeper", "goalie9000"], "unknown keeper spec 'goalie9000'"),
     (["--keeper", "tests.keeper_fixtures:NoActKeeper"], "NoActKeeper is not a keeper"),
-    (["--keeper", "no_such_module_xyz:Keeper"], "module 'no_such_module_xyz' failed to import"),
-    (["--compare", "agent2d", "tests.evaluate_fixtures:StringKeeper"], "keeper 'string-keeper' returned"),
+    (["--keeper", "no_such_module_xyz:Keeper"], "no module 'no_such_module_xyz' on the import path"),
+    (["--keeper", "no/such/file.py:Keeper"], "no such file 'no/such/file.py'"),
     (["--offense", "goalhanger"], "unknown offense 'goalhanger'"),
     (["--offense", "missing/team.npz"], "offense team file 'missing/team.npz' does not exist"),
     (["--episodes", "0"], "--episodes must be an int >= 1, got 0"),
@@ -319,15 +319,23 @@ def test_cli_bad_input_one_line_exit_2(capsys, argv, needle):
     assert captured.out == ""
 
 
-def test_cli_broken_keeper_as_a_process_exits_2_naming_it():
+def test_cli_keeper_that_raises_is_a_bug_in_its_code_exit_1_with_its_traceback():
     spec = "tests.evaluate_fixtures:RaisingKeeper"
     proc = subprocess.run([sys.executable, "-m", "scripted_keeper.evaluate", "--keeper", spec,
                            "--episodes", "3", "--offense", "shoot"], cwd=ROOT, capture_output=True, text=True,
                           timeout=120)
-    assert proc.returncode == 2
-    assert "Traceback" not in proc.stderr
-    (line,) = proc.stderr.strip().splitlines()
-    assert "keeper 'raising-keeper' raised RuntimeError" in line and spec in line
+    assert proc.returncode == 1
+    assert proc.stderr.startswith("Traceback (most recent call last):")
+    assert 'evaluate_fixtures.py", line' in proc.stderr and "in act" in proc.stderr   # the keeper's own frame
+    assert "RuntimeError: the keeper's sensor model broke" in proc.stderr
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("scripted_keeper.evaluate: error: ") and "raised RuntimeError" in last and spec in last
+
+
+def test_cli_keeper_returning_an_invalid_command_exits_1_naming_it(capsys):
+    assert main(["--compare", "agent2d", "tests.evaluate_fixtures:StringKeeper", "--episodes", "2"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "keeper 'string-keeper' returned 'dive left'" in err[0]
 
 
 # --- recording ---------------------------------------------------------------------------------------
@@ -365,10 +373,93 @@ def test_team_saved_by_train_cli_plays(tmp_path, capsys):
 
     team = tmp_path / "team.npz"
     assert train.main(["--domain", "hfo", "--method", "multi-iql", "--episodes", "4", "--eval-every", "2",
-                       "--eval-episodes", "2", "--offense", "2", "--runs", "1", "--workers", "1",
+                       "--eval-episodes", "2", "--attackers", "2", "--runs", "1", "--workers", "1",
                        "--out", str(tmp_path / "run"), "--save-agents", str(team), "--quiet", "--no-report"]) == 0
     capsys.readouterr()
     assert main(["--offense", str(team), "--episodes", "5", "--seed", "2"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("keepers v 2 team.npz attackers: 5 trials each, seed 2")
     assert _rows(out, "keeper")[0][:2] == ["agent2d", "5"]
+
+
+# --- hardening: files that are not teams, keeper plug-ins by path -----------------------------------
+
+def _not_teams(folder: Path) -> dict[str, Path]:
+    import pickle
+
+    files = {}
+    files["text"] = folder / "notes.npz"
+    files["text"].write_text("just some text")
+    files["pickle"] = folder / "pickled.npz"
+    files["pickle"].write_bytes(pickle.dumps({"agents": [1, 2, 3]}))
+    npy = folder / "objects.npy"
+    np.save(npy, np.array([{"a": 1}], dtype=object), allow_pickle=True)
+    files["object npy"] = npy.rename(folder / "objects.npz")
+    files["object npz"] = folder / "object_entries.npz"
+    np.savez(files["object npz"], team_meta=np.array([{"a": 1}], dtype=object))
+    files["other npz"] = folder / "weights.npz"
+    np.savez(files["other npz"], w=np.arange(3))
+    return files
+
+
+def test_an_offense_file_that_is_not_a_team_is_one_line_naming_it(tmp_path, capsys):
+    for kind, path in _not_teams(tmp_path).items():
+        assert main(["--offense", str(path), "--episodes", "2"]) == 2, kind
+        (line,) = capsys.readouterr().err.strip().splitlines()
+        assert line.startswith(f"{PROG}: error: offense team file {str(path)!r} cannot be used: "), line
+        assert "not a team file saved by hfo_sim.train --save-agents" in line, line
+        assert "allow_pickle" not in line and "pickle.load" not in line, line
+
+
+KEEPER_FILE = '''
+from scripted_keeper.base import Move
+
+
+class PostKeeper:
+    name = "post"
+
+    def reset(self, rng):
+        pass
+
+    def act(self, view):
+        return Move(52.0, 3.0)
+
+
+class BrokenInit:
+    name = "broken"
+
+    def __init__(self):
+        raise ValueError("no calibration file")
+
+    def reset(self, rng):
+        pass
+
+    def act(self, view):
+        return Move(52.0, 0.0)
+'''
+
+
+def test_a_keeper_plugin_loads_from_a_file_path(tmp_path, capsys, monkeypatch):
+    plugin = tmp_path / "plugins" / "my_keeper.py"
+    plugin.parent.mkdir()
+    plugin.write_text(KEEPER_FILE)
+    monkeypatch.chdir(tmp_path)
+    spec = "plugins/my_keeper.py:PostKeeper"
+    r = evaluate_keeper(spec, "scripted", 5, seed=1)
+    assert r["keeper"] == spec and r["keeper_name"] == "post" and r["episodes"] == 5
+    assert main(["--keeper", spec, "--episodes", "3"]) == 0
+    assert "| plugins/my_keeper.py:PostKeeper | 3 |" in capsys.readouterr().out
+    # the module name alone is not on the import path: say so, and how to give the file
+    assert main(["--keeper", "plugins.nope:PostKeeper", "--episodes", "3"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "no module 'plugins.nope' on the import path" in line and "path/to/nope.py:PostKeeper" in line
+
+
+def test_a_keeper_whose_constructor_raises_exits_1_with_its_traceback(tmp_path, capsys):
+    plugin = tmp_path / "k.py"
+    plugin.write_text(KEEPER_FILE)
+    assert main(["--keeper", f"{plugin}:BrokenInit", "--episodes", "3"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("Traceback (most recent call last):") and "ValueError: no calibration file" in err
+    assert f'{plugin}", line' in err                                    # the plug-in's own frame
+    assert err.strip().splitlines()[-1].startswith(f"{PROG}: error: keeper spec")
