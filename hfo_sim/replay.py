@@ -18,16 +18,18 @@ Options:
 Exit codes: 0 on success, and also when there is no display (neither DISPLAY nor
 WAYLAND_DISPLAY is set): then the episodes are listed and the command to view the file
 (``rerun FILE.rrd --web-viewer``, or copying it to a machine with a display) is printed,
-since nothing is wrong with the file or the request. 2 for a missing or unreadable file
-(one-line error). 1 when ``--screenshot`` fails (no graphics adapter). Otherwise the viewer's
-own exit code.
+since nothing is wrong with the file or the request. 2 for bad arguments, a missing or
+unreadable file or an ``--at`` outside the recording (one-line error, as every CLI of the
+project). 1 when ``--screenshot`` fails: one line saying what to install when there is no
+graphics adapter (the viewer's Rust panic is not shown). 130 on Ctrl-C. Otherwise the
+viewer's own exit code.
 
 Units: the ``cycle`` timeline counts simulation cycles (HFO, 100 ms each) or steps (grids).
 """
 
 from __future__ import annotations
 
-import argparse
+import contextlib
 import os
 import subprocess
 import sys
@@ -35,9 +37,10 @@ import tempfile
 import warnings
 from pathlib import Path
 
+from hfo_sim.cli import EXIT_FAILED, Parser, UsageError, exit_process, int_in_range, run_main
 from hfo_sim.recording import APPLICATION_ID, SUCCESS_STATUSES, TIMELINE
 
-__all__ = ["RecordingError", "goal_blueprint", "main", "read_entities", "read_episodes", "read_meta", "read_rows",
+__all__ = ["RecordingError", "ScreenshotError", "goal_blueprint", "main", "read_entities", "read_episodes", "read_meta", "read_rows",
            "screenshot", "select", "show", "spawn_viewer"]
 
 
@@ -238,34 +241,94 @@ def _jump_through_goals(client, store, goals: list[dict], interactive: bool) -> 
             return
 
 
+#: What a headless viewer prints when it finds no usable graphics adapter (wgpu / egui panics).
+NO_ADAPTER_SIGNS = ("No graphics adapter", "render context", "adapter", "wgpu", "Vulkan", "vulkan")
+#: What to install when there is none.
+VULKAN_HINT = ("--screenshot needs a Vulkan adapter: a GPU with its driver, or Mesa's lavapipe software "
+               "renderer (apt-get install mesa-vulkan-drivers)")
+
+
+class ScreenshotError(RuntimeError):
+    """The headless viewer could not render (no graphics adapter) or did not answer."""
+
+
+@contextlib.contextmanager
+def _child_stderr_to(path):
+    """Processes started inside this block write their stderr to ``path`` (fd 2 is swapped meanwhile),
+    so a viewer's Rust panic is kept out of the terminal and can be read back."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    try:
+        os.dup2(fd, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(fd)
+
+
+def viewer_failure(log: str, exc: BaseException) -> str:
+    """One line saying why a headless viewer failed, from its stderr ``log`` and the client's error."""
+    panic = next((ln.strip() for ln in log.splitlines() if "panicked" in ln), "")
+    detail = panic or next((ln.strip() for ln in log.splitlines() if "ERROR" in ln), "") or _first_line(exc)
+    detail = " ".join(detail.split())
+    said = f"{log}\n{exc}"
+    if any(sign in said for sign in NO_ADAPTER_SIGNS) and (panic or "adapter" in said):
+        return f"the headless viewer found no usable graphics adapter ({detail}); {VULKAN_HINT}"
+    return f"the headless viewer failed ({detail}); {VULKAN_HINT} and a working rerun installation"
+
+
 def screenshot(path, out, cycle: int | None = None, width: int = 1920, height: int = 1080) -> int:
     """Render the recording at ``cycle`` (default: 3 cycles before the first goal's end) in a headless
     viewer and save a PNG to ``out``; returns the cycle shown. Needs a Vulkan adapter (a GPU or
-    Mesa's lavapipe software rasterizer)."""
+    Mesa's lavapipe software rasterizer); without one ScreenshotError says so in one line (the
+    viewer's own output, a Rust panic, is not shown)."""
     import time
 
     eps = read_episodes(path)
-    meta = read_meta(path)
     goals = [e for e in eps if e.get("outcome") in SUCCESS_STATUSES]
     target = goals[0] if goals else (eps[0] if eps else None)
     if target is None:
         raise RecordingError(f"{path} holds no recorded episode")
     if cycle is None:
         cycle = max(int(target["start"]), int(target["end"]) - 3)
-    client = spawn_viewer(headless=True)
-    try:
-        store = show(client, path)
-        select(client, store, target["start"], target["end"], cycle, play_state="paused")
-        time.sleep(1.0)                     # let the viewer settle on the new time before painting
-        client.save_screenshot(str(Path(out).resolve()))
-    finally:
-        client.quit()
+    with tempfile.TemporaryDirectory() as tmp:
+        log = Path(tmp) / "viewer.log"
+        client = None
+        try:
+            with _child_stderr_to(log):
+                client = spawn_viewer(headless=True)
+            store = show(client, path)
+            select(client, store, target["start"], target["end"], cycle, play_state="paused")
+            time.sleep(1.0)                     # let the viewer settle on the new time before painting
+            client.save_screenshot(str(Path(out).resolve()))
+        except Exception as exc:
+            raise ScreenshotError(viewer_failure(log.read_text(errors="replace") if log.exists() else "",
+                                                 exc)) from None
+        finally:
+            if client is not None:
+                try:
+                    client.quit()
+                except Exception:             # the viewer is already gone
+                    pass
     return int(cycle)
 
 
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m hfo_sim.replay",
-                                description="Replay recorded episodes in the rerun viewer, or list them.")
+def _check_at(at: int | None, screenshot_path, eps: list[dict]) -> None:
+    """``--at`` needs ``--screenshot`` and a cycle within the recording's ``cycle`` timeline."""
+    if at is None:
+        return
+    if not screenshot_path:
+        raise UsageError("--at CYCLE sets the cycle of --screenshot; give --screenshot PNG too")
+    last = max((int(e.get("end", 0)) for e in eps), default=0)
+    if at > last:
+        raise UsageError(f"--at {at} is past the recording's end: the 'cycle' timeline runs 0..{last}")
+
+
+def build_parser():
+    p = Parser(prog="python -m hfo_sim.replay",
+               description="Replay recorded episodes in the rerun viewer, or list them.")
     p.add_argument("file", help="a .rrd recording written by hfo_sim.recording")
     p.add_argument("--list", action="store_true", help="print the recorded episodes and exit (no viewer)")
     p.add_argument("--goals", action="store_true",
@@ -273,24 +336,34 @@ def main(argv=None) -> int:
     p.add_argument("--web", action="store_true", help="serve the web viewer instead of the native one")
     p.add_argument("--screenshot", metavar="PNG", default=None,
                    help="render the first goal in a headless viewer and save it as PNG (needs Vulkan, e.g. lavapipe)")
-    p.add_argument("--at", type=int, default=None, metavar="CYCLE",
-                   help="the cycle (on the 'cycle' timeline) for --screenshot; default: 3 before the first goal's end")
-    args = p.parse_args(argv)
+    p.add_argument("--at", type=int_in_range("--at", 0), default=None, metavar="CYCLE",
+                   help="with --screenshot: the cycle to show, 0 to the recording's last (on the 'cycle' "
+                        "timeline); default: 3 before the first goal's end")
+    return p
+
+
+def main(argv=None) -> int:
+    """The CLI; returns the exit code (see the module docstring)."""
+    return run_main("hfo_sim.replay", _main, argv)
+
+
+def _main(argv) -> int:
+    args = build_parser().parse_args(argv)
     try:
         eps = read_episodes(args.file)
         meta = read_meta(args.file)
     except RecordingError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+        raise UsageError(str(e)) from None
+    _check_at(args.at, args.screenshot, eps)
     if args.list:
         _print_list(args.file, eps)
         return 0
     if args.screenshot:
         try:
             at = screenshot(args.file, args.screenshot, args.at)
-        except Exception as e:               # no graphics adapter, viewer failure
-            print(f"error: screenshot failed: {_first_line(e)}", file=sys.stderr)
-            return 1
+        except ScreenshotError as e:
+            print(f"hfo_sim.replay: error: screenshot failed: {e}", file=sys.stderr)
+            return EXIT_FAILED
         print(f"{args.screenshot}: cycle {at} of {args.file}")
         return 0
     goals = [e for e in eps if e.get("outcome") in SUCCESS_STATUSES]
@@ -332,7 +405,7 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     try:
-        sys.exit(main())
+        exit_process(main())
     except BrokenPipeError:           # e.g. `--list | head`: the reader left, nothing is wrong
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         sys.exit(0)

@@ -3,6 +3,8 @@ rerun.chunk.RrdReader), the replay CLI without a viewer, and the runner's use of
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -370,7 +372,7 @@ def test_replay_goals_drives_the_viewer_to_each_goal(tmp_path, seeds, monkeypatc
 def test_replay_bad_files_exit_2(tmp_path, capsys):
     assert replay.main([str(tmp_path / "missing.rrd"), "--list"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith("error: no such recording file") and "\n" not in err
+    assert err.startswith("hfo_sim.replay: error: no such recording file") and "\n" not in err
     bad = tmp_path / "bad.rrd"
     bad.write_bytes(b"not a recording at all" * 10)
     assert replay.main([str(bad), "--list"]) == 2
@@ -422,7 +424,7 @@ def test_sweep_recorder_path_labels_and_runner(tmp_path, monkeypatch):
     root = tmp_path / "sweeps" / "spread_demo"
     rec = sweep_recorder(root, task, "eval")
     assert rec.path == recording_path(root, cfg.config_id, 3)
-    assert rec.path.as_posix() == f"recordings/spread_demo/{cfg.config_id}/run_0003.rrd"
+    assert rec.path == root / "recordings" / cfg.config_id / "run_0003.rrd"      # inside the sweep's folder
     try:
         Run(cfg, task.run, task.seed, recorder=rec).execute()
     finally:
@@ -501,7 +503,8 @@ def test_screenshot_failure_is_one_line_exit_1(all_file, capsys, monkeypatch):
     monkeypatch.setattr(replay, "spawn_viewer", no_adapter)
     assert replay.main([str(all_file[0]), "--screenshot", "x.png"]) == 1
     err = capsys.readouterr().err.strip()
-    assert err == "error: screenshot failed: RuntimeError: No graphics adapter was found"
+    assert err == ("hfo_sim.replay: error: screenshot failed: the headless viewer found no usable graphics adapter "
+                   "(RuntimeError: No graphics adapter was found); " + replay.VULKAN_HINT)
 
 
 def test_screenshot_drives_a_headless_viewer_to_the_goal(all_file, tmp_path, monkeypatch):
@@ -584,7 +587,7 @@ def test_sweep_execute_task_writes_the_run_recording(tmp_path, monkeypatch):
     root = tmp_path / "sweep_x"
     outcome = execute_task(Task(cfg, 0, 99), str(root), record="all")
     assert outcome.ok, outcome.error
-    path = tmp_path / "recordings" / "sweep_x" / cfg.config_id / "run_0000.rrd"
+    path = root / "recordings" / cfg.config_id / "run_0000.rrd"
     eps = read_episodes(path)
     phases = [e["phase"] for e in eps]
     assert phases.count("train") == 20 and phases.count("eval") == 2 * 2
@@ -696,3 +699,60 @@ def test_parallel_env_record_goals(tmp_path):
     eps = read_episodes(path)
     assert [(e["episode"], e["cycles"], e["outcome"]) for e in eps] == [(ep, c, "GOAL") for ep, c in goals]
     assert all(e["env"] == "hfo_v0" and e["offense"] == 3 for e in eps)
+
+
+# --- hardening: one-line usage errors, --at, a missing graphics adapter --------------------------------
+
+@pytest.mark.parametrize("argv, needle", [
+    ([], "the following arguments are required: file"),
+    (["x.rrd", "--bogus"], "unrecognized arguments: --bogus"),
+    (["x.rrd", "--at", "-3", "--screenshot", "s.png"], "--at must be an int >= 0, got -3"),
+    (["x.rrd", "--at", "ten"], "--at must be an int >= 0, got 'ten'"),
+])
+def test_replay_bad_arguments_are_one_line_exit_2(capsys, argv, needle):
+    assert replay.main(argv) == 2
+    captured = capsys.readouterr()
+    (line,) = captured.err.strip().splitlines()
+    assert line.startswith("hfo_sim.replay: error: ") and needle in line and captured.out == ""
+
+
+def test_replay_at_needs_screenshot_and_a_cycle_of_the_recording(all_file, capsys):
+    path = str(all_file[0])
+    last = max(e["end"] for e in read_episodes(path))
+    assert replay.main([path, "--at", "5"]) == 2
+    assert "give --screenshot PNG too" in capsys.readouterr().err
+    assert replay.main([path, "--at", str(last + 1), "--screenshot", "s.png"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert f"--at {last + 1} is past the recording's end: the 'cycle' timeline runs 0..{last}" in line
+
+
+def test_screenshot_without_a_graphics_adapter_says_what_to_install(all_file, tmp_path):
+    """The real headless viewer: either it renders (a Vulkan adapter is present) or one line says what to
+    install, never its Rust panic."""
+    shot = tmp_path / "shot.png"
+    proc = subprocess.run([sys.executable, "-m", "hfo_sim.replay", str(all_file[0]), "--screenshot", str(shot)],
+                          capture_output=True, text=True, timeout=300)
+    if proc.returncode == 0:
+        assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        return
+    assert proc.returncode == 1
+    (line,) = proc.stderr.strip().splitlines()
+    assert line.startswith("hfo_sim.replay: error: screenshot failed: ")
+    assert "apt-get install mesa-vulkan-drivers" in line and "panicked" not in proc.stderr.replace(line, "")
+    assert "stack backtrace" not in proc.stderr
+
+
+def test_bench_bad_arguments_are_one_line_exit_2(tmp_path, capsys):
+    from hfo_sim import bench
+
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    for argv, needle in ((["--bogus"], "unrecognized arguments: --bogus"),
+                         (["--only", "nothing"], "invalid choice: 'nothing'"),
+                         (["--json", str(blocker / "b.json")], "is not a folder, so the file cannot be written"),
+                         (["--json", str(tmp_path)], "is a folder; give a file name")):
+        assert bench.main(argv) == 2
+        captured = capsys.readouterr()
+        (line,) = captured.err.strip().splitlines()
+        assert line.startswith("hfo_sim.bench: error: ") and needle in line
+        assert captured.out == ""                                     # refused before any benchmark ran
