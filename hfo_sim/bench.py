@@ -16,15 +16,21 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
 - ``report``: time to load a sweep's run files and write the report;
 - ``train``: one HFO run of the paper protocol with PSAF, shortened, extrapolated to 10,000 episodes.
 
-Prints one JSON object per section; ``--json FILE`` also writes them all to FILE.
+Prints a table (what, measured, target), section by section as each finishes; ``--json
+FILE`` writes every number of every section to FILE (checked before anything runs).
+Figures extrapolated from shorter runs are labelled so; with ``--quick`` they are
+skipped (a quick run's extrapolation says nothing about the target).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .cli import Parser, check_output_file, exit_process, plural, run_main
 
 
 def bench_train(episodes: int = 200, seed: int = 0) -> dict:
@@ -67,15 +73,128 @@ SECTIONS = {
 }
 
 
+@dataclass(frozen=True)
+class Row:
+    """One line of the table: ``key`` of section ``section`` shown as ``what`` (formatted with the
+    section's result), ``fmt`` and ``target``.
+
+    ``extrapolated(result) -> str | None``: the source of the figure when it is extrapolated
+    (e.g. "from 40 episodes"), else None.
+    """
+
+    section: str
+    key: str
+    what: str
+    fmt: str
+    target: str = ""
+    extrapolated: object = None
+
+    def source(self, result: dict) -> str | None:
+        return self.extrapolated(result) if self.extrapolated is not None else None
+
+
+def _from_episodes(key: str, flag: str | None = None):
+    """An ``extrapolated`` function: "from N episodes" (N = result[key]) when result[flag] (or always)."""
+    def source(result: dict) -> str | None:
+        if flag is not None and not result.get(flag):
+            return None
+        return f"from {result.get(key, '?'):,} episodes"
+    return source
+
+
+def _from_single_runs(result: dict) -> str:
+    return "from the single runs above"
+
+
+ROWS = (
+    Row("sim", "sim_cycles_per_s", "HFO, 3 attackers (random ball policy) v keeper", "{:,.0f} cycles/s", ">= 20,000"),
+    Row("sim", "us_per_cycle", "  time per cycle", "{:.1f} µs"),
+    Row("sim", "mean_substeps", "  pymunk sub-steps per cycle", "{:.1f}"),
+    Row("sim", "bare_pymunk_cycles_per_s", "bare pymunk stepping of the same bodies, same sub-steps",
+        "{:,.0f} cycles/s"),
+    Row("features", "hfo_features_us", "the six HFO features of one attacker", "{:.1f} µs"),
+    Row("gym", "gym_steps_per_s", "Gymnasium HFO-v0, decisions", "{:,.0f} steps/s"),
+    Row("parallel", "parallel_steps_per_s", "PettingZoo parallel_env, decisions", "{:,.0f} steps/s"),
+    Row("keepers", "agent2d_act_us", "default keeper (agent2d), one act", "{:.1f} µs"),
+    Row("keeper_harness", "cycles_per_s", "keeper harness, 3 keepers v scripted attackers", "{:,.0f} cycles/s"),
+    Row("learners", "hfo_onedtiles_sarsa_us_per_decision",
+        "learner decision (encode + act + update), HFO 1-D tiles, SARSA(λ)", "{:.1f} µs", "< 20 µs"),
+    Row("learners", "predator_prey_tilecoding_qlambda_us_per_decision",
+        "learner decision, Predator-Prey tile coding, Q(λ)", "{:.1f} µs"),
+    Row("learners", "spread_tabular_sarsa_us_per_decision", "learner decision, Spread tabular, SARSA(λ)", "{:.1f} µs"),
+    Row("advising", "us_per_decide_psaf", "advising decision, PSAF", "{:.1f} µs"),
+    Row("advising", "us_per_decide_adhoctd", "advising decision, AdhocTD", "{:.1f} µs"),
+    Row("advising", "us_per_decide_adhoctd-q", "advising decision, AdhocTD-Q", "{:.1f} µs"),
+    Row("advising", "us_per_decide_multi-iql", "advising decision, Multi-IQL", "{:.1f} µs"),
+    Row("grid", "pp_core_steps_per_s", "Predator-Prey core (10 x 10), random actions", "{:,.0f} steps/s"),
+    Row("grid", "spread_core_steps_per_s", "Spread core, random actions", "{:,.0f} steps/s"),
+    Row("grid", "spread_run_full_s", "one Spread protocol run (50,000 episodes + 500 evaluations of 100), "
+        "Multi-IQL", "{:.1f} s", "< 10 s", _from_episodes("spread_episodes", "spread_extrapolated")),
+    Row("grid", "pp_run_s", "one Predator-Prey run (10,000 episodes, 5 x 5 torus), Multi-IQL", "{:.0f} s",
+        "< 60 s", _from_episodes("pp_episodes", "pp_extrapolated")),
+    Row("grid", "pp10_run_s_extrapolated", "the same on SPEC's 10 x 10 torus", "{:,.0f} s", "",
+        _from_episodes("pp10_episodes")),
+    Row("grid", "sweep_spread_core_hours", "the paper's Spread sweep (1,000 runs x 12 configurations)",
+        "{:,.0f} core-hours", "", _from_single_runs),
+    Row("grid", "sweep_pp_core_hours", "the paper's Predator-Prey sweep (100 runs x 12 configurations)",
+        "{:,.0f} core-hours", "", _from_single_runs),
+    Row("recording", "none_cycles_per_s", "HFO without recording", "{:,.0f} cycles/s"),
+    Row("recording", "goals_cycles_per_s", "recording with rerun, mode goals", "{:,.0f} cycles/s"),
+    Row("recording", "all_cycles_per_s", "recording with rerun, mode all", "{:,.0f} cycles/s"),
+    Row("report", "make_report_s", "the report of a synthetic sweep", "{:.1f} s"),
+    Row("train", "seconds", "one HFO run of the paper protocol with PSAF, its first {episodes:,} episodes",
+        "{:.1f} s"),
+    Row("train", "extrapolated_10000_episodes_s", "the default python -m hfo_sim.train --method psaf (10,000 "
+        "episodes)", "{:.0f} s", "< 10 min", _from_episodes("episodes")),
+)
+
+
+def table_rows(section: str, result: dict, quick: bool) -> tuple[list[tuple[str, str, str]], int]:
+    """The (what, measured, target) rows of one section's result, and how many extrapolated rows
+    ``quick`` left out. Extrapolated figures are labelled with their source."""
+    rows, skipped = [], 0
+    for row in ROWS:
+        if row.section != section or row.key not in result:
+            continue
+        source = row.source(result)
+        if source is not None and quick:
+            skipped += 1
+            continue
+        what = row.what.format(**result)
+        what = what if source is None else f"{what} (extrapolated {source})"
+        rows.append((what, row.fmt.format(result[row.key]), row.target))
+    return rows, skipped
+
+
+def _markdown_row(cells) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = Parser(prog="python -m hfo_sim.bench", description=__doc__.split("\n")[0])
+    p.add_argument("--only", choices=sorted(SECTIONS), action="append",
+                   help="run only this section (repeatable)")
+    p.add_argument("--quick", action="store_true",
+                   help="shorter runs, for a smoke check of the benchmark itself (extrapolations are skipped)")
+    p.add_argument("--json", default=None, metavar="FILE",
+                   help="also write every number of every section to FILE as JSON")
+    return p
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m hfo_sim.bench", description=__doc__.split("\n")[0])
-    p.add_argument("--only", choices=sorted(SECTIONS), action="append", help="run only this section (repeatable)")
-    p.add_argument("--quick", action="store_true", help="shorter runs, for a smoke check of the benchmark itself")
-    p.add_argument("--json", default=None, help="also write the results to this file")
-    args = p.parse_args(argv)
+    """The CLI; returns the exit code (0; 2 on bad input, one line; 130 on Ctrl-C)."""
+    return run_main("hfo_sim.bench", _main, argv)
+
+
+def _main(argv) -> int:
     import importlib
 
-    out = {}
+    args = build_parser().parse_args(argv)
+    if args.json is not None:
+        check_output_file(args.json, "--json")
+    print(_markdown_row(("what", "measured", "target")))
+    print("|---|---|---|", flush=True)
+    out, skipped = {}, 0
     for name in args.only or list(SECTIONS):
         module, func, quick_kw = SECTIONS[name]
         fn = getattr(importlib.import_module(module), func)
@@ -83,12 +202,20 @@ def main(argv=None) -> int:
         res = fn(**(quick_kw if args.quick else {}))
         res["bench_wall_s"] = round(time.perf_counter() - t0, 2)
         out[name] = res
-        print(json.dumps({name: res}), flush=True)
+        rows, n = table_rows(name, res, args.quick)
+        skipped += n
+        for row in rows:
+            print(_markdown_row(row), flush=True)
+    if skipped:
+        print(f"\n--quick: {plural(skipped, 'extrapolated figure')} left out (a shortened run says nothing about "
+              "the targets); run without --quick for them")
     if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         with open(args.json, "w") as f:
             json.dump(out, f, indent=2)
+        print(f"all numbers: {args.json}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_process(main())
