@@ -729,7 +729,7 @@ def main(argv=None) -> int:
     return run_main("hfo_sim.report", _main, argv)
 
 
-def _main(argv) -> int:
+def build_parser() -> Parser:
     parser = Parser(prog="python -m hfo_sim.report",
                     description="Tables, tests and figures of a results folder of hfo_sim.train.")
     parser.add_argument("results_dir", help="the results folder (holds manifest.json and runs/)")
@@ -738,7 +738,11 @@ def _main(argv) -> int:
                              "RESULTS_DIR (default: RESULTS_DIR/report, the tidy CSVs into RESULTS_DIR)")
     parser.add_argument("--zoom-from", type=_episode, default=None, metavar="EPISODE",
                         help="first training episode of the zoomed learning-curve plots")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _main(argv) -> int:
+    args = build_parser().parse_args(argv)
     try:
         out = make_report(args.results_dir, args.out, zoom_from=args.zoom_from)
     except (ValueError, TypeError, OSError) as exc:

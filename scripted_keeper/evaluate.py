@@ -351,7 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--offense", default="scripted",
                    help="random, shoot, scripted, or a team .npz saved by hfo_sim.train --save-agents "
                         "(default: scripted)")
-    p.add_argument("--episodes", type=int_at_least("--episodes", 1), default=1000, help="trials per keeper (default: 1000)")
+    p.add_argument("--episodes", type=int_at_least("--episodes", 1), default=1000, help="episodes (trials) per keeper (default: 1000)")
     p.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="root seed of the trials (default: 0)")
     p.add_argument("--attackers", type=int_at_least("--attackers", 1), default=None,
                    help="attackers of a policy offense, 1-4 (default: 3; a team sets its own)")

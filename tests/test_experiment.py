@@ -382,3 +382,15 @@ def test_csvs_have_a_header_without_rows_and_lf_line_endings(tmp_path):
     for csv_file in [*out.glob("*.csv"), *(out / "report").glob("*.csv")]:
         data = csv_file.read_bytes()
         assert b"\r" not in data and data.endswith(b"\n"), csv_file.name
+
+
+def test_a_rerun_run_says_it_replaces_its_unfinished_recording(tmp_path, capsys):
+    out = tmp_path / "r"
+    args = ["--domain", "spread", "--record", "all", "--no-report", *TINY["spread"]]
+    assert _train(*args, "--out", str(out)) == 0
+    assert "replaced the recording" not in capsys.readouterr().out
+    results.run_path(out, "psaf_binf", 0).unlink()           # as if interrupted after its recording began
+    assert _train("--resume", str(out), "--record", "all", "--no-report") == 0
+    text = capsys.readouterr().out
+    rrd = out.resolve() / "recordings" / "psaf_binf" / "run_0000.rrd"
+    assert f"replaced the recording of an earlier, unfinished attempt: {rrd}" in text
