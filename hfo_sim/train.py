@@ -421,17 +421,22 @@ def _run(args, root: Path, configs: list[RunConfig], runs: int, seed: int) -> in
     if args.record != "none":
         files = sorted((root / "recordings").rglob("*.rrd"))
         print(f"recordings: {plural(len(files), 'file')} in {root / 'recordings'}")
-    if not args.no_report and results.finished_runs(root):
-        from . import report
-
-        try:
-            print(f"report: {report.make_report(root)}")
-        except ValueError as exc:
-            print(f"{PROG}: the report could not be written: {one_line(exc)}", file=sys.stderr)
-            failed.append(exc)
+    reported = args.no_report or not results.finished_runs(root) or _write_report(root)
     n_done = len(results.finished_runs(root))
     print(f"{PROG}: {n_done}/{plural(len(tasks), 'run')} finished" + (f", {len(failed)} failed" if failed else ""))
-    return 0 if n_done == len(tasks) and not failed else EXIT_FAILED
+    return 0 if n_done == len(tasks) and not failed and reported else EXIT_FAILED
+
+
+def _write_report(root: Path) -> bool:
+    """The report of the sweep in ``root``; False (and one line) when the run files do not allow one."""
+    from . import report
+
+    try:
+        print(f"report: {report.make_report(root)}")
+    except ValueError as exc:
+        print(f"{PROG}: the report could not be written: {one_line(exc)}", file=sys.stderr)
+        return False
+    return True
 
 
 if __name__ == "__main__":

@@ -5,6 +5,11 @@ config, run)``, so the results never depend on the number of workers or the
 backend. A finished task writes its run file atomically (``results.write_run``);
 a failed task writes its error to ``failed/`` and the others go on. ``resume``
 skips tasks whose run file already exists and reads back.
+
+Local workers (never more than the tasks to run) ignore Ctrl-C: the parent stops them
+and raises KeyboardInterrupt, so an interrupted run is neither finished nor failed. A
+worker also ends as soon as its parent dies, even by SIGKILL (:func:`stop_with_parent`),
+so no orphan goes on training behind a later ``--resume``.
 """
 
 from __future__ import annotations
@@ -93,7 +98,7 @@ def execute_task(task: Task, root: str, progress_queue=None, record: str = "none
         run = Run(task.config, task.run, task.seed, recorder=recorder)
         meta, arrays = run.execute(progress)
         if recorder is not None:
-            recorder.close()
+            recorder.close()          # the recording is complete before the run counts as finished
         if write:
             results.write_run(path, meta, arrays)
         _remove(fail)
@@ -316,6 +321,8 @@ def _stop_workers(pool) -> None:
     """Terminate every worker of ``pool`` now and wait for them; a second Ctrl-C meanwhile is ignored."""
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
+        # the executor offers no public way to stop running tasks (3.14 adds terminate_workers); its
+        # process table must be read before shutdown(), which clears it
         processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
         for p in processes:
