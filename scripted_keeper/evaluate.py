@@ -401,7 +401,7 @@ def _main(argv) -> int:
         finally:
             if recorder is not None:
                 recorder.close()
-                recorded.append((label, len(recorder.recorded), recorder.path))
+                recorded.append((label, len(recorder.recorded), recorder.path, recorder.replaced))
     out = {"results": results, "pairs": pairwise_goal_tests(results), "alpha": ALPHA}
     results = out["results"]
     print(f"keepers v {results[0]['attackers']} {offense.name} attackers: {args.episodes} trials each, seed "
@@ -415,8 +415,9 @@ def _main(argv) -> int:
     secs = sum(r["elapsed_s"] for r in results)
     print()
     print(f"simulated {total} cycles in {secs:.2f} s: {total / secs:.0f} cycles/s")
-    for label, n, path in recorded:
-        print(f"recorded {n} goals conceded by {label} to {path}")
+    for label, n, path, replaced in recorded:
+        print(f"recorded {n} goals conceded by {label} to {path}" + (" (replacing its earlier recording)"
+                                                                      if replaced else ""))
     return 0
 
 

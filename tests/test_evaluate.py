@@ -349,8 +349,10 @@ def test_record_goals_writes_one_file_per_keeper_with_its_goals(tmp_path, monkey
     for res in api["results"]:
         path = Path("recordings") / "keepers" / "shoot_seed4" / f"{res['keeper']}.rrd"
         assert path.is_file() and path.stat().st_size > 0
-        assert f"recorded {res['counts']['GOAL']} goals conceded by {res['keeper']} to {path}" in out
+        assert f"recorded {res['counts']['GOAL']} goals conceded by {res['keeper']} to {path}\n" in out
     assert api["results"][1]["counts"]["GOAL"] > 0
+    assert main(argv) == 0                                    # the same files again: never overwritten silently
+    assert capsys.readouterr().out.count("(replacing its earlier recording)") == 2
 
 
 def test_recorder_gets_exactly_the_goal_trials(tmp_path):
