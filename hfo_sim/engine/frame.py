@@ -40,6 +40,8 @@ def mirror_into(f, m):
     m.ball.ay = -f.ball.ay
     m.game.time = f.game.time
     m.game.status = f.game.status
+    m.game.noise = f.game.noise
+    m.game.last_kicker_side = f.game.last_kicker_side
 
 
 @njit(cache=True)

@@ -14,6 +14,10 @@ the goalie, if any, is the first defense slot), one ball and one game record.
 - ``game[b]`` (:data:`GAME`): the trial (server time since the trial began, status,
   the referee's memory), the settings (frames per trial, untouched time, noise on or
   off) and the field's own random stream (xoshiro256** state, :mod:`hfo_sim.engine.rng`).
+- ``intercept[b, k]`` (:data:`INTERCEPT`), ``intercept_info[b, k, :]``
+  (:data:`INTERCEPT_INFO`) and ``intercept_snap[b]``: the librcsc InterceptTable of the
+  agent in slot k for the current cycle and the input snapshot it was computed from
+  (:mod:`hfo_sim.engine.intercept`).
 
 Inside numba kernels one field is a :data:`Field` (views into the batch arrays), so
 a behaviour reads ``f.pl[k].x`` and writes ``f.pl[k].cmd``.
@@ -76,18 +80,57 @@ GAME = np.dtype([
     ("rng", "u8", (4,)),
     # tallies of the trial
     ("kicks", "i4"),
+    # librcsc WorldModel::lastKickerSide under fullstate: the side (+1/-1) of the player whose
+    # kick last took effect, 0 (NEUTRAL) since the trial began
+    ("last_kicker_side", "i1"),
 ], align=True)
 
-#: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records.
-Field = namedtuple("Field", ["pl", "ball", "game"])
+#: librcsc InterceptInfo (rcsc/player/intercept_table.h): one way for the agent to get the ball.
+INFO_NORMAL = 0        # InterceptInfo::NORMAL: without exhausting stamina
+INFO_EXHAUST = 100     # InterceptInfo::EXHAUST: recovery may be consumed
+INTERCEPT_INFO = np.dtype([
+    ("mode", "i1"),             # INFO_NORMAL or INFO_EXHAUST
+    ("turn", "i4"),             # turn cycles
+    ("dash", "i4"),             # dash cycles (reach cycle = turn + dash)
+    ("power", "f8"),            # first dash power
+    ("angle", "f8"),            # first dash direction relative to the body (deg)
+    ("self_x", "f8"), ("self_y", "f8"),   # the agent's final position
+    ("ball_dist", "f8"),        # final distance to the ball (m)
+    ("stamina", "f8"),          # final stamina
+], align=True)
+#: capacity of one agent's InterceptInfo list (librcsc reserves (30 + 2) * 2; at most 16 are used)
+INTERCEPT_INFO_MAX = 64
+
+#: librcsc InterceptTable (rcsc/player/intercept_table.cpp) as the agent in one slot computes it.
+INTERCEPT = np.dtype([
+    ("valid", "b1"),            # computed for the field's current snapshot
+    ("n_info", "i2"),           # entries of intercept_info[k] in use (InterceptTable::selfCache())
+    ("self_reach", "i4"), ("self_exhaust_reach", "i4"),
+    ("mate_reach", "i4"), ("second_mate_reach", "i4"), ("goalie_reach", "i4"),
+    ("opp_reach", "i4"), ("second_opp_reach", "i4"),
+    ("fastest_mate", "i2"), ("second_mate", "i2"),   # slots, -1 none
+    ("fastest_opp", "i2"), ("second_opp", "i2"),
+], align=True)
+#: the intercept snapshot: time, ball (x, y, vx, vy), last kicker side, then per slot
+#: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled
+INTERCEPT_SNAP_HEAD = 6
+INTERCEPT_SNAP_SLOT = 10
+
+#: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records;
+#: ``ic`` (n_slots,) INTERCEPT records, ``ic_info`` (n_slots, INTERCEPT_INFO_MAX) INTERCEPT_INFO
+#: records and ``ic_snap`` the float snapshot they were computed from.
+Field = namedtuple("Field", ["pl", "ball", "game", "ic", "ic_info", "ic_snap"])
 
 
 class Batch:
     """``B`` fields of ``n_off`` attackers and ``n_def`` defenders (the first defender is the goalie).
 
     Arrays: ``players`` (B, n_off + n_def) of :data:`PLAYER`, ``ball`` (B,) of
-    :data:`BALL`, ``game`` (B,) of :data:`GAME`. Construction only allocates and sets
-    identities; :func:`hfo_sim.engine.referee.reset_field` starts a trial.
+    :data:`BALL`, ``game`` (B,) of :data:`GAME`; the agents' intercept tables
+    ``intercept`` (B, n) of :data:`INTERCEPT`, ``intercept_info`` (B, n,
+    INTERCEPT_INFO_MAX) of :data:`INTERCEPT_INFO`, ``intercept_snap`` (B, 6 + 10 n).
+    Construction only allocates and sets identities;
+    :func:`hfo_sim.engine.trial.reset_field` starts a trial.
     """
 
     def __init__(self, n_fields: int, n_off: int, n_def: int, frames_per_trial: int = 200,
@@ -99,6 +142,9 @@ class Batch:
         self.players = np.zeros((n_fields, n), dtype=PLAYER)
         self.ball = np.zeros(n_fields, dtype=BALL)
         self.game = np.zeros(n_fields, dtype=GAME)
+        self.intercept = np.zeros((n_fields, n), dtype=INTERCEPT)
+        self.intercept_info = np.zeros((n_fields, n, INTERCEPT_INFO_MAX), dtype=INTERCEPT_INFO)
+        self.intercept_snap = np.zeros((n_fields, INTERCEPT_SNAP_HEAD + INTERCEPT_SNAP_SLOT * n))
         pl = self.players
         for k in range(n):
             if k < n_off:
@@ -124,4 +170,5 @@ class Batch:
 
     def field(self, b: int) -> Field:
         """The Python view of field b (records are views: writes go to the batch)."""
-        return Field(self.players[b], self.ball[b], self.game[b])
+        return Field(self.players[b], self.ball[b], self.game[b],
+                     self.intercept[b], self.intercept_info[b], self.intercept_snap[b])

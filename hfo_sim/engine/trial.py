@@ -87,3 +87,4 @@ def reset_field(f):
     g.holder_side = 0
     g.holder_unum = -1
     g.kicks = 0
+    g.last_kicker_side = 0
