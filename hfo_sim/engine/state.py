@@ -110,6 +110,7 @@ INTERCEPT = np.dtype([
     ("opp_reach", "i4"), ("second_opp_reach", "i4"),
     ("fastest_mate", "i2"), ("second_mate", "i2"),   # slots, -1 none
     ("fastest_opp", "i2"), ("second_opp", "i2"),
+    ("ball_vx", "f8"), ("ball_vy", "f8"),   # the ball's velocity in the agent's world model
 ], align=True)
 #: the intercept snapshot: time, ball (x, y, vx, vy), last kicker side, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled
