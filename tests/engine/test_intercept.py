@@ -1,0 +1,248 @@
+"""librcsc's InterceptTable and Body_Intercept2009 (hfo_sim.engine.intercept) against the server's physics."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hfo_sim.engine import intercept as I
+from hfo_sim.engine import params as P
+from hfo_sim.engine import server, world
+from hfo_sim.engine.state import CMD_DASH, CMD_TURN, INFO_NORMAL, Batch
+
+
+def scene(n_off, n_def, players, ball, ball_vel=(0.0, 0.0)):
+    """Players given as (x, y, body) or None (disabled), noise off."""
+    b = Batch(1, n_off, n_def, noise=False)
+    pl = b.players[0]
+    for k, v in enumerate(players):
+        if v is None:
+            pl[k]["enabled"] = False
+        else:
+            pl[k]["x"], pl[k]["y"], pl[k]["body"] = v
+    b.ball[0]["x"], b.ball[0]["y"] = ball
+    b.ball[0]["vx"], b.ball[0]["vy"] = ball_vel
+    b.game[0]["prev_bx"], b.game[0]["prev_by"] = ball      # inside the HFO area: no referee end
+    return b, b.field(0)
+
+
+def infos(b, f, k):
+    n = I.self_cache_size(f, k)
+    return b.intercept_info[0, k, :n]
+
+
+def step(f):
+    """One server cycle without the referee (the scenes may lie outside the HFO half)."""
+    server.apply_commands(f)
+    server.move_objects(f)
+    f.game["time"] += 1
+    server.update_stamina(f)
+
+
+def intercept_until_kickable(f, k, max_cycles=60):
+    """k runs Body_Intercept every cycle; the cycle at which it can kick the ball (-1: never)."""
+    for c in range(max_cycles):
+        if world.is_kickable(f, k):
+            return c
+        I.body_intercept(f, k)
+        step(f)
+    return -1
+
+
+# --------------------------------------------------------------------------- self reach
+
+def test_kickable_ball_gives_reach_zero_and_no_self_cache():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (0.6, 0.3), (0.5, 0.0))
+    assert I.self_reach_cycle(f, 0) == 0
+    assert I.self_cache_size(f, 0) == 0
+
+
+def test_ball_arriving_next_to_a_standing_player_needs_no_dash():
+    # next cycle the ball is 0.9 m away (< 1.085 - 0.15 - noise): no dash, one "turn" cycle
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (1.3, 0.0), (-0.4, 0.0))
+    assert I.self_reach_cycle(f, 0) == 1
+    first = infos(b, f, 0)[0]
+    assert (first["turn"], first["dash"], first["mode"]) == (1, 0, INFO_NORMAL)
+    assert first["ball_dist"] == pytest.approx(0.9)
+    # Body_Intercept only turns to the face point (here (50.5, 0) straight ahead: a null turn)
+    I.body_intercept(f, 0)
+    assert b.players[0, 0]["cmd"] == CMD_TURN
+    step(f)
+    assert world.is_kickable(f, 0)
+
+
+def test_ball_rolling_toward_a_player_is_reached_in_the_predicted_cycles():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (10.0, 0.0), (-1.5, 0.0))
+    reach = I.self_reach_cycle(f, 0)
+    assert 3 <= reach <= 6
+    assert abs(intercept_until_kickable(f, 0) - reach) <= 1
+
+
+def test_ball_moving_away_faster_than_the_player_gives_a_large_reach():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (2.0, 0.0), (2.5, 0.0))
+    reach = I.self_reach_cycle(f, 0)
+    assert reach > I.MAX_CYCLE          # beyond the ball cache: the final-point estimate
+    got = intercept_until_kickable(f, 0, 80)
+    assert got > 20                     # the player only gets it after the ball slowed down
+
+
+def test_self_cache_is_sorted_by_reach_then_turns():
+    rs = np.random.default_rng(5)
+    for _ in range(20):
+        b, f = scene(1, 1, [(rs.uniform(-5, 5), rs.uniform(-5, 5), rs.uniform(-180, 180)), None],
+                     (0.0, 0.0), (rs.uniform(-1.5, 1.5), rs.uniform(-1.5, 1.5)))
+        if world.is_kickable(f, 0):
+            continue
+        inf = infos(b, f, 0)
+        key = [(int(r["turn"] + r["dash"]), int(r["turn"])) for r in inf]
+        assert len(key) > 0 and key == sorted(key)
+        first_normal = [r["turn"] + r["dash"] for r in inf if r["mode"] == INFO_NORMAL]
+        if inf[0]["mode"] == INFO_NORMAL:
+            assert I.self_reach_cycle(f, 0) == first_normal[0]
+
+
+def test_goalie_uses_the_catchable_area_after_an_opponent_kick():
+    # the defense goalie (slot 1) in its own frame, our goal at x = -52.5; the ball 1.1 m away at rest
+    for last_kicker, catch in ((1, True), (0, True), (-1, False)):
+        b, f = scene(1, 1, [(20.0, 20.0, 0.0), (-50.0, 0.0, 0.0)], (-48.9, 0.0))
+        b.game[0]["last_kicker_side"] = last_kicker
+        first = infos(b, f, 1)[0]
+        if catch:       # within catchable_area 1.3 - 0.15: no dash needed
+            assert (first["turn"], first["dash"]) == (1, 0)
+        else:           # kickable_area 1.085 - 0.15 < 1.1: a dash toward it
+            assert (first["turn"], first["dash"]) == (0, 1)
+
+
+# --------------------------------------------------------------------------- teammates and opponents
+
+def test_fastest_teammate_and_opponent_on_a_hand_made_scene():
+    # 3 attackers at 8, 3.2 and 6 m from the ball at rest, one defender at 5.4 m
+    b, f = scene(3, 1, [(-8.0, 0.0, 0.0), (3.0, 1.0, 0.0), (0.0, 6.0, 0.0), (5.0, -2.0, 180.0)], (0.0, 0.0))
+    assert I.fastest_teammate(f, 0) == 1
+    assert I.second_teammate(f, 0) == 2
+    assert I.teammate_reach_cycle(f, 0) < I.second_teammate_reach_cycle(f, 0) < 1000
+    assert I.fastest_opponent(f, 0) == 3
+    assert I.teammate_reach_cycle(f, 0) < I.opponent_reach_cycle(f, 0) < I.self_reach_cycle(f, 0)
+    # the teammates' view: slot 1 is its own self; slot 0 is not the fastest for anyone
+    assert I.fastest_teammate(f, 1) == 2 and I.second_teammate(f, 1) == 0
+    assert I.fastest_teammate(f, 2) == 1
+    # the defender has no teammate; its fastest opponent is the attacker nearest the ball
+    assert I.fastest_teammate(f, 3) == -1 and I.teammate_reach_cycle(f, 3) == 1000
+    assert I.fastest_opponent(f, 3) == 1
+    assert I.opponent_reach_cycle(f, 3) == I.teammate_reach_cycle(f, 0)   # the same prediction of slot 1
+
+
+def test_own_goalie_is_not_a_fastest_teammate_but_an_opponent_goalie_is():
+    # defense: goalie (slot 1) next to the ball, defender (slot 2) farther
+    b, f = scene(1, 2, [(30.0, 10.0, 0.0), (45.0, 0.0, 0.0), (38.0, 5.0, 0.0)], (43.0, 0.0))
+    assert I.fastest_teammate(f, 2) == -1
+    assert I.teammate_reach_cycle(f, 2) == 1000
+    assert I.goalie_reach_cycle(f, 2) < I.self_reach_cycle(f, 2)
+    assert I.fastest_opponent(f, 0) == 1                 # the attacker sees the goalie as the fastest
+
+
+def test_kickable_teammate_and_opponent_give_reach_zero():
+    b, f = scene(2, 1, [(0.0, 0.0, 0.0), (10.5, 0.0, 0.0), (20.0, 0.0, 0.0)], (11.5, 0.0))
+    assert I.teammate_reach_cycle(f, 0) == 0 and I.fastest_teammate(f, 0) == 1
+    # the opponent at 8.5 m from the ball: not kickable for anybody's test
+    assert I.opponent_reach_cycle(f, 0) > 0
+    # an opponent 1.2 m from the ball (> 1.085) counts as kickable for a viewer 5 m away:
+    # 1.085 + min(0.25, 0.02 * 5) + min(0.25, 0.02 * 6.2) = 1.309
+    b, f = scene(1, 1, [(-5.0, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
+    assert I.exist_kickable_opponent(f, 0)
+    assert I.opponent_reach_cycle(f, 0) == 0 and I.fastest_opponent(f, 0) == 1
+    # and the viewer's world model then holds the ball still (setOpponentControlEffect)
+    assert I.agent_ball_vel(f, 0) == (0.0, 0.0)
+    assert (b.intercept[0, 0]["ball_vx"], b.intercept[0, 0]["ball_vy"]) == (0.0, 0.0)
+    # but not for a viewer 1.1 m from the ball: 1.085 + 0.022 + 0.046 = 1.153 < 1.2
+    b, f = scene(1, 1, [(-1.1, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
+    assert not I.exist_kickable_opponent(f, 0)
+    assert I.agent_ball_vel(f, 0) == (1.0, 0.0)
+    assert I.opponent_reach_cycle(f, 0) > 0
+
+
+def test_offside_line_is_the_second_deepest_opponent_or_the_ball():
+    b, f = scene(1, 2, [(10.0, 0.0, 0.0), (50.0, 0.0, 0.0), (40.0, 5.0, 180.0)], (0.0, 0.0))
+    assert I.offside_line_x(f, 0) == pytest.approx(40.0)      # the goalie at 50 is the deepest
+    b.ball[0]["x"], b.ball[0]["vx"] = 44.0, 0.5
+    assert I.offside_line_x(f, 0) == pytest.approx(44.5)      # the ball's next x when further
+
+
+# --------------------------------------------------------------------------- caching
+
+def test_table_is_reused_in_a_cycle_and_recomputed_when_the_field_changes():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), (30.0, 0.0, 0.0)], (10.0, 0.0), (-1.5, 0.0))
+    r0 = I.self_reach_cycle(f, 0)
+    assert b.intercept[0, 0]["valid"] and not b.intercept[0, 1]["valid"]
+    b.intercept[0, 0]["self_reach"] = 77                 # a reused table is not recomputed
+    assert I.self_reach_cycle(f, 0) == 77
+    b.ball[0]["vx"] = -1.4                              # an edited scene is
+    assert I.self_reach_cycle(f, 0) == r0
+    I.update_intercept_all(f)
+    assert b.intercept[0]["valid"].all()
+    step(f)                                             # the next cycle is
+    assert not I.self_reach_cycle(f, 0) == 77
+    assert b.intercept[0, 0]["valid"] and not b.intercept[0, 1]["valid"]
+
+
+# --------------------------------------------------------------------------- Body_Intercept
+
+def random_scene(rs, toward_minus_x=False):
+    """One attacker and a ball 1.5 to 15 m away moving at up to 2.5 m/cycle (the defender disabled)."""
+    bx, by = rs.uniform(-20, 20), rs.uniform(-15, 15)
+    speed, th = rs.uniform(0.0, 2.5), rs.uniform(-math.pi, math.pi)
+    if toward_minus_x:
+        th = rs.uniform(0.5 * math.pi, 1.5 * math.pi)
+    d, a = rs.uniform(1.5, 15.0), rs.uniform(-math.pi, math.pi)
+    b, f = scene(1, 1, [(bx + d * math.cos(a), by + d * math.sin(a), rs.uniform(-180, 180)), None],
+                 (bx, by), (speed * math.cos(th), speed * math.sin(th)))
+    sv, sa = rs.uniform(0.0, 0.5), rs.uniform(-math.pi, math.pi)
+    b.players[0, 0]["vx"], b.players[0, 0]["vy"] = sv * math.cos(sa), sv * math.sin(sa)
+    return b, f
+
+
+@pytest.mark.parametrize("toward_minus_x", [False, True])
+def test_body_intercept_reaches_the_ball_when_the_self_reach_cycle_says(toward_minus_x):
+    """Predicted self reach vs. the cycle Body_Intercept (every cycle, noise off) makes the ball kickable.
+
+    Only scenes the ball cache covers (reach <= 30; beyond, the source's final-point
+    estimate is coarse). Body_Intercept may pick a later, better trap than the fastest
+    (getBestIntercept's attacker type chases a ball moving toward x = +52.5 as far forward
+    as it can), so balls moving toward -x match more closely.
+    """
+    rs = np.random.default_rng(11 if toward_minus_x else 12)
+    diffs = []
+    while len(diffs) < 150:
+        b, f = random_scene(rs, toward_minus_x)
+        reach = I.self_reach_cycle(f, 0)
+        if reach > I.MAX_CYCLE:
+            continue
+        got = intercept_until_kickable(f, 0)
+        assert got >= 0
+        diffs.append(got - reach)
+    diffs = np.array(diffs)
+    within_one = np.mean(np.abs(diffs) <= 1)
+    assert within_one >= (0.97 if toward_minus_x else 0.9), np.unique(diffs, return_counts=True)
+
+
+def test_body_intercept_turns_to_the_face_point_while_the_ball_comes():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (1.3, 0.0), (-0.4, 0.0))
+    I.body_intercept(f, 0, True, 0.0, 20.0)
+    p = b.players[0, 0]
+    assert p["cmd"] == CMD_TURN and p["cmd_a"] == pytest.approx(90.0)
+
+
+def test_body_intercept_goes_to_a_kickable_opponent_ahead_of_us():
+    # an opponent with the ball 1 m ahead of us and farther from our goal: step onto its next position
+    b, f = scene(1, 1, [(-10.0, 0.0, 0.0), (-9.0, 0.0, 180.0)], (-8.5, 0.0))
+    assert I.body_intercept(f, 0)
+    assert (b.players[0, 0]["cmd"], b.players[0, 0]["cmd_a"], b.players[0, 0]["cmd_b"]) == (CMD_DASH, 100.0, 0.0)
+
+
+def test_body_intercept_when_already_kickable_turns_toward_the_ball_final_point():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (0.5, 0.0), (0.0, 0.6))
+    I.body_intercept(f, 0)
+    p = b.players[0, 0]
+    # the default InterceptInfo (10000 turns): turn toward the ball's final point (0.5, 10)
+    final_angle = math.degrees(math.atan2(0.6 / (1.0 - P.BALL_DECAY), 0.5))
+    assert p["cmd"] == CMD_TURN and p["cmd_a"] == pytest.approx(final_angle, abs=1e-3)
