@@ -118,6 +118,7 @@ PI_MIN_TURN_MARGIN = 12.0         # predictTurnCycle: turn margin at least 12 de
 PI_BACK_DASH_DIST = 5.0           # predictTurnCycle: assume back dash for targets within 5 m
 PI_OPP_DIST_RATE = 0.03           # predictFinal: an opponent's distance shortened by 3% of its distance
 PI_FINAL_CYCLE = 100              # predictFinal: the ball's and the player's position after 100 cycles
+_PI_FINAL_CYCLE = np.int64(PI_FINAL_CYCLE)
 
 # --- WorldModel ---------------------------------------------------------------------------------
 OPP_KICKABLE_ERROR_MAX = 0.25     # updatePlayerStateCache: existKickableOpponent's buffers ...
@@ -141,6 +142,19 @@ NO_FACE = sys.float_info.max      # body_intercept: "no face point" (Vector2D::I
 RECOVER_DEC_THR_VALUE = P.RECOVER_DEC_THR * P.STAMINA_MAX       # 2400
 OUR_PENALTY_X = -(P.PITCH_HALF_LENGTH - P.PENALTY_AREA_LENGTH)  # ServerParam::ourPenaltyAreaLineX(), -36
 THEIR_PENALTY_X = P.PITCH_HALF_LENGTH - P.PENALTY_AREA_LENGTH   # 36
+
+# Non-literal argument constants: numba compiles a separate specialization of a kernel for every
+# literal int / bool value it is called with, so constant arguments are passed as numpy scalars.
+_FORWARD = np.bool_(False)        # back_dash = false
+_BACK = np.bool_(True)            # back_dash = true
+_TEAMMATES = np.bool_(False)      # opponents = false
+_OPPONENTS = np.bool_(True)
+_TRUE = np.bool_(True)
+_I0 = np.int64(0)
+_I1 = np.int64(1)
+_I100 = np.int64(100)             # the "final point" horizon of the source (inertiaPoint(100), predictTurnCycle(100))
+_MODE_NORMAL = np.int64(INFO_NORMAL)
+_NO_REACH = np.int64(NO_REACH)
 
 # candidate rows of the temporary caches (tmp_cache) of predictOneDash / predictShortStep
 _C_MODE = 0
@@ -392,7 +406,7 @@ def exist_kickable_teammate(f, k):
     within kickable_area (1.085 m) of the ball.
     """
     order = np.empty(f.pl.shape[0], np.int64)
-    n = _sorted_from_ball(f, k, False, order)
+    n = _sorted_from_ball(f, k, _TEAMMATES, order)
     if n == 0:
         return False
     return _dist_ball(f, order[0]) < P.KICKABLE_AREA
@@ -406,7 +420,7 @@ def exist_kickable_opponent(f, k):
     opponent's distance from k) (the viewer's error allowances, kept under fullstate).
     """
     order = np.empty(f.pl.shape[0], np.int64)
-    n = _sorted_from_ball(f, k, True, order)
+    n = _sorted_from_ball(f, k, _OPPONENTS, order)
     if n == 0:
         return False
     j = order[0]
@@ -505,8 +519,8 @@ def _pi_predict_final(f, k, j, bc, nbc):
     bx = bc[nbc - 1, 0]
     by = bc[nbc - 1, 1]
     control_area = _pi_control_area(q, bx, by)
-    n_turn = _pi_turn_cycle(q, PI_FINAL_CYCLE, control_area, bx, by)
-    ix, iy = player_inertia_point(q.x, q.y, q.vx, q.vy, PI_FINAL_CYCLE)
+    n_turn = _pi_turn_cycle(q, _PI_FINAL_CYCLE, control_area, bx, by)
+    ix, iy = player_inertia_point(q.x, q.y, q.vx, q.vy, _PI_FINAL_CYCLE)
     dash_dist = math.sqrt((ix - bx) ** 2 + (iy - by) ** 2) - control_area
     if q.side != f.pl[k].side:
         dash_dist -= _dist_pl(f, k, j) * PI_OPP_DIST_RATE
@@ -571,7 +585,7 @@ def _predict_no_dash(f, k, info, n):
         if P.MAX_POWER * rate <= next_speed * P.BALL_DECAY * 1.1:
             return False, n                     # maybe cannot stop the ball
     stamina, _, _, _ = stamina_simulate_wait(p.stamina, p.effort, p.recovery, p.capacity)
-    n = _push(info, n, INFO_NORMAL, 1, 0, 0.0, 0.0, mnx, mny, next_ball_dist, stamina)
+    n = _push(info, n, _MODE_NORMAL, _I1, _I0, 0.0, 0.0, mnx, mny, next_ball_dist, stamina)
     return True, n
 
 
@@ -651,7 +665,7 @@ def _one_dash_adjust(f, k, dash_angle, fax, fay, bax, bay, control_area, tmp, nt
     mode = INFO_NORMAL
     if stamina < RECOVER_DEC_THR_VALUE and not _capacity_is_empty(capacity):
         mode = INFO_EXHAUST
-    nt = _tmp_push(tmp, nt, mode, 0, 1, dash_power, dash_dir, mx, my,
+    nt = _tmp_push(tmp, nt, float(mode), 0.0, 1.0, dash_power, dash_dir, mx, my,
                    math.sqrt((mx - bnx) ** 2 + (my - bny) ** 2), stamina)
     return True, nt
 
@@ -667,7 +681,7 @@ def _predict_one_dash(f, k, info, n, tmp):
     goalie_mode = _goalie_mode(f, k, bnx, bny, OUR_PENALTY_X, P.PENALTY_AREA_HALF_WIDTH)
     control_area = P.CATCHABLE_AREA if goalie_mode else P.KICKABLE_AREA
     rate = p.effort * P.DASH_POWER_RATE
-    nt = 0
+    nt = _I0
     for i in range(N_DASH_DIRS):
         d = DASH_DIR_MIN + DASH_DIR_STEP * i
         dash_angle = normalize_angle(p.body + discretize_dash_angle(min(max(d, P.MIN_DASH_ANGLE), P.MAX_DASH_ANGLE)))
@@ -691,7 +705,7 @@ def _predict_one_dash(f, k, info, n, tmp):
         return n
     safety_ball_dist = max(control_area - SAFETY_BALL_DIST_BUF - math.sqrt(wvx * wvx + wvy * wvy) * _ball_rand(f),
                            SAFETY_BALL_DIST_MIN)
-    best = 0
+    best = _I0
     for i in range(1, nt):
         if tmp[best, _C_BDIST] < safety_ball_dist and tmp[i, _C_BDIST] < safety_ball_dist:
             if tmp[best, _C_STAMINA] < tmp[i, _C_STAMINA]:
@@ -773,7 +787,7 @@ def _dash_cycle_short(f, k, cycle, n_turn, bx, by, dash_angle, control_area, sav
     ctrl2 = (control_area - CONTROL_AREA_BUF) ** 2
     if (mix - bx) ** 2 + (miy - by) ** 2 < ctrl2:
         ts, _, _, _ = _waits(stamina, effort, recovery, capacity, cycle - n_turn)
-        nt = _tmp_push(tmp, nt, INFO_NORMAL, n_turn, cycle - n_turn, 0.0, 0.0, mix, miy,
+        nt = _tmp_push(tmp, nt, float(INFO_NORMAL), float(n_turn), float(cycle - n_turn), 0.0, 0.0, mix, miy,
                        math.sqrt((mix - bx) ** 2 + (miy - by) ** 2), ts)
     target_angle = atan2_deg(by - miy, bx - mix)
     if abs(normalize_angle(target_angle - dash_angle)) > 90.0:
@@ -815,7 +829,7 @@ def _dash_cycle_short(f, k, cycle, n_turn, bx, by, dash_angle, control_area, sav
         mode = INFO_NORMAL
         if stamina < RECOVER_DEC_THR_VALUE and not _capacity_is_empty(capacity):
             mode = INFO_EXHAUST
-        nt = _tmp_push(tmp, nt, mode, n_turn, cycle - n_turn, first_dash_power, 0.0, mx, my,
+        nt = _tmp_push(tmp, nt, float(mode), float(n_turn), float(cycle - n_turn), first_dash_power, 0.0, mx, my,
                        math.sqrt((mx - bx) ** 2 + (my - by) ** 2), stamina)
     return nt
 
@@ -959,7 +973,7 @@ def _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash
             mode = INFO_NORMAL
             if recovery < p.recovery and not _capacity_is_empty(capacity):
                 mode = INFO_EXHAUST
-            nt = _tmp_push(tmp, nt, mode, 0, cycle, first_dash_power, d, mx, my,
+            nt = _tmp_push(tmp, nt, float(mode), 0.0, float(cycle), first_dash_power, d, mx, my,
                            math.sqrt((mx - bx) ** 2 + (my - by) ** 2), stamina)
     return nt
 
@@ -984,7 +998,7 @@ def _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp):
     bvx = wvx * dn
     bvy = wvy * dn
     for cycle in range(min_cycle, max_loop + 1):
-        nt = 0
+        nt = _I0
         bx += bvx
         by += bvy
         bvx *= P.BALL_DECAY
@@ -993,22 +1007,22 @@ def _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp):
         control_area = P.CATCHABLE_AREA if goalie_mode else P.KICKABLE_AREA
         if (control_area + P.REAL_SPEED_MAX * cycle) ** 2 < (p.x - bx) ** 2 + (p.y - by) ** 2:
             continue
-        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, False,
+        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, _FORWARD,
                               max(0.1, control_area - TURN_MARGIN_NEAR_BUF), tmp, nt)
-        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, False,
+        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, _FORWARD,
                               max(0.1, control_area - CONTROL_AREA_BUF), tmp, nt)
-        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, True,
+        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, _BACK,
                               max(0.1, control_area - TURN_MARGIN_NEAR_BUF), tmp, nt)
-        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, True,
+        nt = _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, _BACK,
                               control_area - CONTROL_AREA_BUF, tmp, nt)
         if cycle <= OMNI_MAX_CYCLE:
-            nt = _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, False, tmp, nt)
+            nt = _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, _FORWARD, tmp, nt)
         if nt == 0:
             continue
         safety_ball_dist = max(control_area - SAFETY_BALL_DIST_BUF
                                - math.sqrt((b.x - bx) ** 2 + (b.y - by) ** 2) * _ball_rand(f),
                                SAFETY_BALL_DIST_MIN)
-        best = 0
+        best = _I0
         for i in range(1, nt):
             if tmp[best, _C_BDIST] < safety_ball_dist and tmp[i, _C_BDIST] < safety_ball_dist:
                 if tmp[best, _C_TURN] > tmp[i, _C_TURN]:
@@ -1181,18 +1195,18 @@ def _can_reach_after_dash(f, k, n_turn, n_dash, bx, by, control_area, save_recov
 def _predict_final(f, k, max_cycle, info, n):
     """SelfInterceptV13::predictFinal: register the ball's final point (turns + full-power dashes to it)."""
     p = f.pl[k]
-    mfx, mfy = player_inertia_point(p.x, p.y, p.vx, p.vy, 100)
-    bfx, bfy = _ball_point(f, k, 100)
+    mfx, mfy = player_inertia_point(p.x, p.y, p.vx, p.vy, _I100)
+    bfx, bfy = _ball_point(f, k, _I100)
     goalie_mode = _goalie_mode(f, k, bfx, bfy, OUR_PENALTY_X, P.PENALTY_AREA_HALF_WIDTH)
     control_area = P.CATCHABLE_AREA - FINAL_GOALIE_BUF if goalie_mode else P.KICKABLE_AREA
-    n_turn, _, _ = _predict_turn_cycle(f, k, 100, bfx, bfy, control_area)
+    n_turn, _, _ = _predict_turn_cycle(f, k, _I100, bfx, bfy, control_area)
     dash_dist = math.sqrt((mfx - bfx) ** 2 + (mfy - bfy) ** 2) - control_area
     n_dash = cycles_to_reach_distance(dash_dist)
     if max_cycle > n_turn + n_dash:
         n_dash = max_cycle - n_turn
     stamina, effort, recovery, capacity = _waits(p.stamina, p.effort, p.recovery, p.capacity, n_turn)
     stamina, effort, recovery, capacity = _dashes(stamina, effort, recovery, capacity, n_dash, P.MAX_DASH_POWER)
-    return _push(info, n, INFO_NORMAL, n_turn, n_dash, P.MAX_DASH_POWER, 0.0, bfx, bfy, 0.0, stamina)
+    return _push(info, n, _MODE_NORMAL, n_turn, n_dash, P.MAX_DASH_POWER, 0.0, bfx, bfy, 0.0, stamina)
 
 
 @njit(cache=True)
@@ -1269,7 +1283,7 @@ def _self_predict(f, k, max_cycle, info):
     p = f.pl[k]
     save_recovery = p.capacity != 0.0
     tmp = np.empty((_TMP_MAX, _N_C))
-    n = 0
+    n = _I0
     n = _predict_one_step(f, k, info, n, tmp)
     n = _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp)
     n = _predict_long_step(f, k, max_cycle, save_recovery, info, n)
@@ -1353,8 +1367,8 @@ def _predict_players(f, k, bc, nbc, opponents):
             t.mate_reach = 0
             t.fastest_mate = order[0] if n > 0 else -1
         return
-    min_cycle = NO_REACH
-    second_min_cycle = NO_REACH
+    min_cycle = _NO_REACH
+    second_min_cycle = _NO_REACH
     fastest = -1
     second = -1
     for i in range(n):
@@ -1422,8 +1436,8 @@ def _compute_table(f, k):
                 if r < t.self_exhaust_reach:
                     t.self_exhaust_reach = r
                     break
-    _predict_players(f, k, bc, nbc, True)
-    _predict_players(f, k, bc, nbc, False)
+    _predict_players(f, k, bc, nbc, _OPPONENTS)
+    _predict_players(f, k, bc, nbc, _TEAMMATES)
     t.valid = True
 
 
@@ -1710,7 +1724,7 @@ def _kickable_opponent_check(f, k):
     b = f.ball
     if math.sqrt((b.x - p.x) ** 2 + (b.y - p.y) ** 2) < BI_OPP_CHECK_BALL_DIST and exist_kickable_opponent(f, k):
         order = np.empty(f.pl.shape[0], np.int64)
-        n = _sorted_from_ball(f, k, True, order)
+        n = _sorted_from_ball(f, k, _OPPONENTS, order)
         if n > 0:
             o = f.pl[order[0]]
             gx = -P.PITCH_HALF_LENGTH
@@ -1719,7 +1733,7 @@ def _kickable_opponent_check(f, k):
             ax = o.x + o.vx
             ay = o.y + o.vy
             if (ax - gx) ** 2 + ay * ay > (mnx - gx) ** 2 + mny * mny:
-                go_to_point(f, k, ax, ay, 0.1, P.MAX_DASH_POWER, -1.0, 1, True, 15.0)
+                go_to_point(f, k, ax, ay, 0.1, P.MAX_DASH_POWER, -1.0, _I1, _TRUE, 15.0)
                 return True
     return False
 
@@ -1761,7 +1775,7 @@ def _wait_turn(f, k, tx, ty, reach, turn, face_x, face_y):
         if not _face_valid(fx, fy):
             fx = BI_FACE_X
             fy = p.y * BI_WAIT_FACE_Y_RATE
-        turn_to_point(f, k, fx, fy, 1)
+        turn_to_point(f, k, fx, fy, _I1)
         return True
     extra_buf = 0.1 * min(max(reach - 1, 0), 4)
     angle_diff = abs(normalize_angle(atan2_deg(wvy, wvx) - p.body))
@@ -1788,7 +1802,7 @@ def _wait_turn(f, k, tx, ty, reach, turn, face_x, face_y):
     _, fry = _rotate(tx - mix, ty - miy, face_angle)
     if abs(fry) > P.KICKABLE_AREA - ball_noise - 0.2:
         return False
-    turn_to_point(f, k, fx, fy, 1)
+    turn_to_point(f, k, fx, fy, _I1)
     return True
 
 
@@ -1871,7 +1885,7 @@ def _inertia_dash(f, k, tx, ty, reach, power, angle, save_recovery, face_x, face
             else:
                 fx = bnx
                 fy = bny
-        turn_to_point(f, k, fx, fy, 1)
+        turn_to_point(f, k, fx, fy, _I1)
         return True
     command_dash(f, k, used_power, angle)
     return True
@@ -1908,7 +1922,7 @@ def body_intercept(f, k, save_recovery=True, face_x=NO_FACE, face_y=NO_FACE):
     if t.self_reach > BI_NO_SOLUTION_CYCLE:
         fx = b.x + wvx / (1.0 - P.BALL_DECAY)
         fy = b.y + wvy / (1.0 - P.BALL_DECAY)
-        go_to_point(f, k, fx, fy, BI_FINAL_POINT_DIST_THR, P.MAX_DASH_POWER)
+        go_to_point(f, k, fx, fy, BI_FINAL_POINT_DIST_THR, P.MAX_DASH_POWER, -1.0, _I100, _TRUE, 15.0)
         return True
     idx = _best_intercept(f, k, save_recovery)
     turn, dash, power, angle, _ = _info_fields(f, k, idx)
