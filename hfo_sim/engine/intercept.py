@@ -12,10 +12,12 @@ reach cycle, then turn cycles, as the source sorts it).
 
 Caching: a table is computed on first use in a cycle and reused by every behaviour of
 that agent in the same cycle. Validity is checked against a snapshot of everything the
-tables read (``f.ic_snap``: time, ball, last kicker side, and per slot position, velocity,
-body, stamina, effort, recovery, capacity, enabled): any change (the next cycle, a trial
-reset, a scene edited by hand, the mirrored field of another team) recomputes, so no
-reset hook is needed. :func:`update_intercept` forces the computation.
+tables read (``f.ic_snap``: time, ball, last kicker side, noise, and per slot position,
+velocity, body, stamina, effort, recovery, capacity, enabled): any change (the next cycle,
+a trial reset, a scene edited by hand) recomputes every slot's table, so no reset hook is
+needed. :func:`update_intercept` computes one agent's table if needed. A mirrored field
+(:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own (sharing the real
+field's would stay correct but recompute at every switch of frame).
 
 Fullstate (HFO): every object is seen every cycle, so posCount / seenPosCount / velCount
 are 0, nobody is a ghost, nobody tackles (tackling is not modelled); the branches that
@@ -1333,7 +1335,8 @@ def _snapshot_check(f):
     """Compare the field with the snapshot the tables were computed from; on change store it and invalidate all."""
     s = f.ic_snap
     same = True
-    vals = (float(f.game.time), f.ball.x, f.ball.y, f.ball.vx, f.ball.vy, float(f.game.last_kicker_side))
+    vals = (float(f.game.time), f.ball.x, f.ball.y, f.ball.vx, f.ball.vy, float(f.game.last_kicker_side),
+            f.game.noise)
     for i in range(INTERCEPT_SNAP_HEAD):
         if s[i] != vals[i]:
             same = False
