@@ -246,3 +246,20 @@ def test_body_intercept_when_already_kickable_turns_toward_the_ball_final_point(
     # the default InterceptInfo (10000 turns): turn toward the ball's final point (0.5, 10)
     final_angle = math.degrees(math.atan2(0.6 / (1.0 - P.BALL_DECAY), 0.5))
     assert p["cmd"] == CMD_TURN and p["cmd_a"] == pytest.approx(final_angle, abs=1e-3)
+
+
+def test_tired_player_has_no_normal_solution_and_goes_to_the_ball_final_point():
+    # with 2450 stamina, even the recovery-saving dashes take stamina to 2400, where recovery starts to
+    # fall (canReachAfterDash keeps stamina >= 2400, not > 2400): every solution is EXHAUST, and the
+    # table's loop stops at that first entry, so selfReachCycle stays 1000 (the source's quirk)
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), None], (8.0, 0.0), (0.3, 0.0))
+    b.players[0, 0]["stamina"] = 2450.0
+    assert I.self_reach_cycle(f, 0) == 1000
+    assert I.self_exhaust_reach_cycle(f, 0) < 1000
+    assert all(r["mode"] != INFO_NORMAL for r in infos(b, f, 0))
+    assert I.body_intercept(f, 0)
+    p = b.players[0, 0]
+    # Body_GoToPoint(final point, 2 m, 100) saving recovery: power 2450 - 2401
+    assert (p["cmd"], p["cmd_a"], p["cmd_b"]) == (CMD_DASH, pytest.approx(49.0), 0.0)
+    b.players[0, 0]["stamina"] = 8000.0
+    assert I.self_reach_cycle(f, 0) < 1000

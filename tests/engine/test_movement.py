@@ -49,13 +49,13 @@ def test_turn_to_point_at_speed_is_limited_by_inertia():
 
 
 def test_turn_to_point_looks_from_the_inertia_point_of_cycle():
-    b, f, p = scene(body=0.0, vx=1.0)
-    # a point at (2, 1): from the position now it lies 26.6 deg left; from where inertia carries the
-    # player in 100 cycles (1 / 0.6 = 1.667 m ahead) it lies 71.6 deg left
-    M.turn_to_point(f, 0, 2.0, 1.0, 100)
-    moment = cmd(p)[1]
-    expected = math.degrees(math.atan2(1.0, 2.0 - 1.0 / 0.6))
-    assert moment == pytest.approx(min(180.0, expected * (1.0 + 5.0 * 1.0)), abs=1e-3)
+    b, f, p = scene(body=0.0, vx=0.3)
+    # a point at (2, 1): from the next position (0.3, 0) it lies 30.5 deg left; from where inertia
+    # stops the player (0.3 / 0.6 = 0.5 m ahead) 33.7 deg; the moment asked is that times 1 + 5 * 0.3
+    for cycle, ahead in ((1, 0.3), (100, 0.3 / 0.6)):
+        M.turn_to_point(f, 0, 2.0, 1.0, cycle)
+        expected = math.degrees(math.atan2(1.0, 2.0 - ahead)) * (1.0 + 5.0 * 0.3)
+        assert cmd(p)[1] == pytest.approx(expected, abs=1e-3)
 
 
 def test_turn_to_angle_and_turn_to_ball():
