@@ -926,7 +926,8 @@ def _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash
         d = DASH_DIR_MIN + DASH_DIR_STEP * i
         if abs(d) < 1.0:
             continue
-        dash_angle = normalize_angle(body_angle + discretize_dash_angle(min(max(d, P.MIN_DASH_ANGLE), P.MAX_DASH_ANGLE)))
+        rel = discretize_dash_angle(min(max(d, P.MIN_DASH_ANGLE), P.MAX_DASH_ANGLE))
+        dash_angle = normalize_angle(body_angle + rel)
         if abs(normalize_angle(dash_angle - target_angle)) > OMNI_MAX_ANGLE_DIFF:
             continue
         (n_omni, first_dash_power, mx, my, vx, vy,
@@ -1462,7 +1463,10 @@ def update_intercept_all(f):
 
 @njit(cache=True)
 def self_reach_cycle(f, k):
-    """InterceptTable::selfReachCycle: cycles until k controls the ball without exhausting stamina (0 kickable, 1000 none)."""
+    """InterceptTable::selfReachCycle: cycles until k controls the ball without exhausting stamina.
+
+    0 when k can kick it now; 1000 when no NORMAL solution comes first in the list.
+    """
     update_intercept(f, k)
     return f.ic[k].self_reach
 
