@@ -22,13 +22,17 @@ field's would stay correct but recompute at every switch of frame).
 Fullstate (HFO): every object is seen every cycle, so posCount / seenPosCount / velCount
 are 0, nobody is a ghost, nobody tackles (tackling is not modelled); the branches that
 depend on them collapse (noted where they change a decision). All players have the
-default player type. The agents know the server's noise parameters: ``ball_rand`` 0.05
-and ``player_rand`` 0.1 times ``game.noise`` (HFO's --deterministic sends 0).
-``WorldModel::lastKickerSide`` is ``game.last_kicker_side`` (the side of the last player
-whose kick took effect, set by the server). When an opponent can kick the ball and the
-viewer cannot, librcsc's world model zeroes the ball's velocity before deciding
-(:func:`agent_ball_vel`); the viewer's predictions here use that velocity (stored in
-``f.ic[k].ball_vx/ball_vy``).
+default player type, which the agents model with librcsc's compiled-in values
+(``params.AGENT_PLAYER_SPEED_MAX`` 1.2, ``AGENT_EXTRA_STAMINA`` 0). The agents know the
+server's noise parameters: ``ball_rand`` 0.05 and ``player_rand`` 0.1 times
+``game.noise`` (HFO's --deterministic sends 0). ``WorldModel::lastKickerSide`` is
+``game.last_kicker_side`` (the side of the last player whose kick took effect, set by
+the server). When an opponent can kick the ball and the viewer cannot, librcsc's world
+model zeroes the ball's velocity before deciding
+(:func:`hfo_sim.engine.strategy.wm_ball_velocity`); the viewer's predictions here use
+that velocity (stored in ``f.ic[k].ball_vx/ball_vy``). Body_Intercept reads
+``offsideLineX`` from the player record, where :func:`hfo_sim.engine.strategy.update_lines`
+stores this cycle's value (call it first, as agent2d's world model does every cycle).
 
 Units: metres, cycles, m/cycle, degrees; the agent's own frame (our goal at x = -52.5).
 
@@ -48,11 +52,8 @@ Ported (librcsc as HFO pins it):
   long-step turn-dash variants are compiled out in the source (#if 0) and not ported);
 - ``rcsc/player/player_intercept.cpp``: PlayerIntercept::predict,
   canReachAfterTurnDash, predictTurnCycle, canReachAfterDash, predictFinal;
-- ``rcsc/player/world_model.cpp``: existKickableTeammate / existKickableOpponent
-  (check_player_kickable in updatePlayerStateCache), offsideLineX (updateOffsideLine
-  with updateTheirDefenseLine), the opponent-control effect of updateJustBeforeDecision →
-  :func:`exist_kickable_teammate`, :func:`exist_kickable_opponent`,
-  :func:`offside_line_x`, :func:`agent_ball_vel`;
+- (the world-model pieces existKickableTeammate / existKickableOpponent, the
+  opponent-control effect and offsideLineX are :mod:`hfo_sim.engine.strategy`'s);
 - ``rcsc/action/body_intercept2009.cpp`` (Body_Intercept is its typedef): execute,
   doKickableOpponentCheck, getBestIntercept, doWaitTurn, doInertiaDash →
   :func:`body_intercept`.
@@ -74,6 +75,7 @@ from hfo_sim.engine.player_type import (cycles_to_reach_distance, dash_dir_rate,
                                         effective_turn, kick_rate, player_inertia_point, safety_dash_power,
                                         stamina_simulate_dash, stamina_simulate_wait)
 from hfo_sim.engine.state import INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT
+from hfo_sim.engine.strategy import exist_kickable_opponent, exist_kickable_teammate, wm_ball_velocity
 from hfo_sim.engine.world import command_dash, command_turn, is_kickable
 
 # --- InterceptTable (intercept_table.cpp) -------------------------------------------------------
@@ -121,11 +123,6 @@ PI_BACK_DASH_DIST = 5.0           # predictTurnCycle: assume back dash for targe
 PI_OPP_DIST_RATE = 0.03           # predictFinal: an opponent's distance shortened by 3% of its distance
 PI_FINAL_CYCLE = 100              # predictFinal: the ball's and the player's position after 100 cycles
 _PI_FINAL_CYCLE = np.int64(PI_FINAL_CYCLE)
-
-# --- WorldModel ---------------------------------------------------------------------------------
-OPP_KICKABLE_ERROR_MAX = 0.25     # updatePlayerStateCache: existKickableOpponent's buffers ...
-OPP_KICKABLE_ERROR_RATE = 0.02    # ... min(0.25, 0.02 * distance from self) each
-DEFAULT_PLAYER_SPEED_MAX = P.PLAYER_SPEED_MAX   # ServerParam::defaultPlayerSpeedMax()
 
 # --- Body_Intercept2009 (body_intercept2009.cpp) ------------------------------------------------
 BI_NO_SOLUTION_CYCLE = 100        # execute: reach cycle > 100 means "no solution"
@@ -238,10 +235,10 @@ def _normalize_accel_vec(vx, vy, ax, ay):
     """PlayerType::normalizeAccel(vel, &accel): shorten accel so vel + accel stays within player_speed_max."""
     mx = vx + ax
     my = vy + ay
-    if mx * mx + my * my > P.PLAYER_SPEED_MAX * P.PLAYER_SPEED_MAX + 0.0001:
+    if mx * mx + my * my > P.AGENT_PLAYER_SPEED_MAX * P.AGENT_PLAYER_SPEED_MAX + 0.0001:
         th = atan2_deg(ay, ax)
         rvx, rvy = _rotate(vx, vy, -th)
-        max_dash_x = math.sqrt(P.PLAYER_SPEED_MAX * P.PLAYER_SPEED_MAX - rvy * rvy)
+        max_dash_x = math.sqrt(P.AGENT_PLAYER_SPEED_MAX * P.AGENT_PLAYER_SPEED_MAX - rvy * rvy)
         mag = math.sqrt(ax * ax + ay * ay)
         if mag < 1.0e-6:                        # Vector2D::setLength leaves a null vector alone
             return ax, ay
@@ -253,7 +250,7 @@ def _normalize_accel_vec(vx, vy, ax, ay):
 @njit(cache=True)
 def _can_over_speed_max(dash_power, effort):
     """PlayerType::canOverSpeedMax."""
-    return abs(dash_power) * P.DASH_POWER_RATE * effort > P.PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY)
+    return abs(dash_power) * P.DASH_POWER_RATE * effort > P.AGENT_PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY)
 
 
 @njit(cache=True)
@@ -291,23 +288,8 @@ def _player_rand(f):
 
 
 @njit(cache=True)
-def agent_ball_vel(f, k):
-    """The ball's velocity as agent k's world model holds it at decision time (WorldModel::updateJustBeforeDecision).
-
-    When an opponent can kick the ball (:func:`exist_kickable_opponent`, k's widened
-    test) and k cannot, librcsc sets the ball's velocity to zero
-    (BallObject::setOpponentControlEffect, "2008-04-18: akiyama"); every prediction of
-    that cycle (the intercept table, the offside line, Body_Intercept) then sees a
-    standing ball.
-    """
-    if exist_kickable_opponent(f, k) and not is_kickable(f, k):
-        return 0.0, 0.0
-    return f.ball.vx, f.ball.vy
-
-
-@njit(cache=True)
 def _bvel(f, k):
-    """k's ball velocity stored by the table update (:func:`agent_ball_vel`)."""
+    """k's ball velocity stored by the table update (strategy.wm_ball_velocity)."""
     return f.ic[k].ball_vx, f.ic[k].ball_vy
 
 
@@ -398,84 +380,6 @@ def _dist_pl(f, i, j):
 @njit(cache=True)
 def _dist_ball(f, j):
     return math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
-
-
-@njit(cache=True)
-def exist_kickable_teammate(f, k):
-    """WorldModel::existKickableTeammate (check_player_kickable in updatePlayerStateCache).
-
-    Only the teammate (not k) nearest to the ball is checked: kickable when strictly
-    within kickable_area (1.085 m) of the ball.
-    """
-    order = np.empty(f.pl.shape[0], np.int64)
-    n = _sorted_from_ball(f, k, _TEAMMATES, order)
-    if n == 0:
-        return False
-    return _dist_ball(f, order[0]) < P.KICKABLE_AREA
-
-
-@njit(cache=True)
-def exist_kickable_opponent(f, k):
-    """WorldModel::existKickableOpponent: the opponent nearest the ball within a widened kickable area.
-
-    kickable_area + min(0.25, 0.02 * ball distance from k) + min(0.25, 0.02 * that
-    opponent's distance from k) (the viewer's error allowances, kept under fullstate).
-    """
-    order = np.empty(f.pl.shape[0], np.int64)
-    n = _sorted_from_ball(f, k, _OPPONENTS, order)
-    if n == 0:
-        return False
-    j = order[0]
-    ball_error = min(OPP_KICKABLE_ERROR_MAX, _dist_ball(f, k) * OPP_KICKABLE_ERROR_RATE)
-    buf = ball_error + min(OPP_KICKABLE_ERROR_MAX, _dist_pl(f, k, j) * OPP_KICKABLE_ERROR_RATE)
-    return _dist_ball(f, j) < P.KICKABLE_AREA + buf
-
-
-@njit(cache=True)
-def offside_line_x(f, k):
-    """WorldModel::offsideLineX under fullstate and PlayOn (updateOffsideLine, updateTheirDefenseLine).
-
-    The second-deepest opponent's x (each moved forward by min(0.8, vx / decay) when
-    running forward, else by 1.5 * speed_rate when facing within 100 deg of +x:
-    velCount = bodyCount = posCount = 0), the deepest one when they have no goalie and
-    the ball is between x = 20 and their penalty area, at least 0, at least the ball's
-    next x. use_offside is on (rcssserver default; HFO does not change it).
-
-    Choice: the source smooths drops of the line between 5 and 13 m per cycle with its
-    previous value (a memory for partial observation); here the line is recomputed each
-    time without that memory.
-    """
-    b = f.ball
-    wvx, _ = agent_ball_vel(f, k)
-    speed_rate = DEFAULT_PLAYER_SPEED_MAX * (0.8 if wvx < -1.0 else 0.25)
-    first = 0.0
-    second = 0.0
-    have_goalie = False
-    for j in range(f.pl.shape[0]):
-        q = f.pl[j]
-        if not q.enabled or q.side == f.pl[k].side:
-            continue
-        if q.goalie:
-            have_goalie = True
-        x = q.x
-        if q.vx > 0.0:
-            x += min(0.8, q.vx / P.PLAYER_DECAY)
-        elif abs(q.body) < 100.0:
-            x -= speed_rate * min(10.0, 0.0 - 1.5)
-        if x > second:
-            second = x
-            if second > first:
-                first, second = second, first
-    new_line = second
-    if not have_goalie:
-        if 20.0 < b.x < THEIR_PENALTY_X:
-            if first < THEIR_PENALTY_X:
-                new_line = first
-    if new_line < 0.0:
-        new_line = 0.0
-    if b.x + wvx > new_line:
-        new_line = b.x + wvx
-    return new_line
 
 
 # =========================================================================== PlayerIntercept
@@ -809,7 +713,7 @@ def _dash_cycle_short(f, k, cycle, n_turn, bx, by, dash_angle, control_area, sav
         if save_recovery:
             available = max(0.0, stamina - recover_dec_thr)
         else:
-            available = stamina + P.EXTRA_STAMINA
+            available = stamina + P.AGENT_EXTRA_STAMINA
         if back_dash:
             dash_power = min(max(dash_power, P.MIN_DASH_POWER), 0.0)
             dash_power = max(dash_power, available * -0.5)
@@ -886,7 +790,7 @@ def _adjust_omni_dash(f, k, cycle, bx, by, control_area, save_recovery, back_das
         if save_recovery:
             available = max(0.0, stamina - recover_dec_thr)
         else:
-            available = stamina + P.EXTRA_STAMINA
+            available = stamina + P.AGENT_EXTRA_STAMINA
         if back_dash:
             dash_power = min(max(dash_power, P.MIN_DASH_POWER), 0.0)
             dash_power = max(dash_power, available * -0.5)
@@ -952,7 +856,7 @@ def _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash
             if save_recovery:
                 available = max(0.0, stamina - recover_dec_thr)
             else:
-                available = stamina + P.EXTRA_STAMINA
+                available = stamina + P.AGENT_EXTRA_STAMINA
             if back_dash:
                 dash_power = min(max(dash_power, P.MIN_DASH_POWER), 0.0)
                 dash_power = max(dash_power, available * -0.5)
@@ -1135,12 +1039,12 @@ def _can_reach_after_dash(f, k, n_turn, n_dash, bx, by, control_area, save_recov
     can_over = _can_over_speed_max(dash_power_abs, effort)
     sign = -1.0 if back_dash else 1.0
     first_dash_power = dash_power_abs * sign
-    smax2 = P.PLAYER_SPEED_MAX * P.PLAYER_SPEED_MAX
+    smax2 = P.AGENT_PLAYER_SPEED_MAX * P.AGENT_PLAYER_SPEED_MAX
     for i in range(n_dash):
         if save_recovery:
             available = max(0.0, stamina - recover_dec_thr)
         else:
-            available = stamina + P.EXTRA_STAMINA
+            available = stamina + P.AGENT_EXTRA_STAMINA
         if back_dash:
             available *= 0.5
         available = min(max(0.0, available), P.MAX_DASH_POWER)
@@ -1300,7 +1204,9 @@ def _self_predict(f, k, max_cycle, info):
 def _create_ball_cache(f, k, bc):
     """InterceptTable::createBallCache: the ball's positions for cycles 0..30 (until it stops or leaves the pitch).
 
-    Only the current position (twice) when k can already kick the ball.
+    Only the current position when k can already kick the ball (the source returns
+    before its "at least two entries" step, so the cache then has one entry: the other
+    players' reach is at least 1 and their final-point estimate uses ball_step = 1).
     """
     wvx, wvy = _bvel(f, k)
     b = f.ball
@@ -1311,19 +1217,20 @@ def _create_ball_cache(f, k, bc):
     bc[0, 0] = x
     bc[0, 1] = y
     n = 1
-    if not is_kickable(f, k):
-        for i in range(1, MAX_CYCLE + 1):
-            x += vx
-            y += vy
-            vx *= P.BALL_DECAY
-            vy *= P.BALL_DECAY
-            bc[n, 0] = x
-            bc[n, 1] = y
-            n += 1
-            if i >= 5 and vx * vx + vy * vy < BALL_STOP_SPEED2:
-                break
-            if abs(x) > BALL_CACHE_X_MAX or abs(y) > BALL_CACHE_Y_MAX:
-                break
+    if is_kickable(f, k):
+        return n
+    for i in range(1, MAX_CYCLE + 1):
+        x += vx
+        y += vy
+        vx *= P.BALL_DECAY
+        vy *= P.BALL_DECAY
+        bc[n, 0] = x
+        bc[n, 1] = y
+        n += 1
+        if i >= 5 and vx * vx + vy * vy < BALL_STOP_SPEED2:
+            break
+        if abs(x) > BALL_CACHE_X_MAX or abs(y) > BALL_CACHE_Y_MAX:
+            break
     if n == 1:
         bc[1, 0] = x
         bc[1, 1] = y
@@ -1418,7 +1325,7 @@ def _compute_table(f, k):
     t.second_mate = -1
     t.fastest_opp = -1
     t.second_opp = -1
-    t.ball_vx, t.ball_vy = agent_ball_vel(f, k)
+    t.ball_vx, t.ball_vy = wm_ball_velocity(f, k)
     bc = np.empty((BALL_CACHE_LEN, 2))
     nbc = _create_ball_cache(f, k, bc)
     # predictSelf
@@ -1591,7 +1498,7 @@ def _best_intercept(f, k, save_recovery):
     opp_min = t.opp_reach
     mate_min = t.mate_reach
     opp_kick = f.game.last_kicker_side != p.side
-    offside_x = offside_line_x(f, k)
+    offside_x = f.pl[k].their_defense_line_x      # WorldModel::offsideLineX (strategy.update_lines)
     attacker_best = -1
     attacker_score = 0.0
     forward_best = -1
@@ -1864,7 +1771,7 @@ def _inertia_dash(f, k, tx, ty, reach, power, angle, save_recovery, face_x, face
     if (math.sqrt(wvx * wvx + wvy * wvy) * dn < P.KICKABLE_AREA * 1.5 and abs(angle) < 5.0
             and abs(trx) < P.KICKABLE_AREA + rate * P.MAX_DASH_POWER * 0.8):    # seenPosCount 0 <= 2
         first_speed = calc_first_term_geom_series(trx, P.PLAYER_DECAY, reach)
-        first_speed = min(max(first_speed, -P.PLAYER_SPEED_MAX), P.PLAYER_SPEED_MAX)
+        first_speed = min(max(first_speed, -P.AGENT_PLAYER_SPEED_MAX), P.AGENT_PLAYER_SPEED_MAX)
         rvx, _ = _rotate(p.vx, p.vy, -p.body)
         required_accel = first_speed - rvx
         used_power = required_accel / rate

@@ -9,6 +9,10 @@ what ``execute()`` returns. The player knows everything exactly (fullstate), so 
 Neck, view and arm actions do not exist here (no effect under fullstate): the
 ``Bhv_BodyNeckTo*`` / ``Bhv_NeckBodyTo*`` ports keep only their body command.
 
+The ball's velocity is the one the agent believes (zero when an opponent controls the
+ball, :func:`hfo_sim.engine.strategy.wm_ball_velocity`); the agents' player-type model
+has a top speed of 1.2 and no extra stamina (``params.AGENT_*``).
+
 Units: metres, cycles, m/cycle, degrees (librcsc ``AngleDeg``, [-180, 180]), dash power
 -100..100. The frame is the agent's own (librcsc: our goal at x = -52.5; the defense
 runs on the mirrored field of :mod:`hfo_sim.engine.frame`).
@@ -36,6 +40,7 @@ from hfo_sim.engine.geom import (DEG2RAD, RAD2DEG, atan2_deg, calc_first_term_ge
                                  is_left_of, normalize_angle)
 from hfo_sim.engine.player_type import (dash_dir_rate, discretize_dash_angle, effective_turn, player_inertia_point,
                                         safety_dash_power, stamina_simulate_dash)
+from hfo_sim.engine.strategy import wm_ball_velocity
 from hfo_sim.engine.world import command_dash, command_turn
 
 # --- constants of the source ------------------------------------------------------------------
@@ -101,7 +106,8 @@ def turn_to_point(f, k, tx, ty, cycle=1):
 def turn_to_ball(f, k, cycle=1):
     """Body_TurnToBall::execute (librcsc rcsc/action/basic_actions.cpp): Body_TurnToPoint(ball in ``cycle``, cycle)."""
     b = f.ball
-    bx, by = inertia_n_step_point(b.x, b.y, b.vx, b.vy, cycle, P.BALL_DECAY)
+    vx, vy = wm_ball_velocity(f, k)
+    bx, by = inertia_n_step_point(b.x, b.y, vx, vy, cycle, P.BALL_DECAY)
     return turn_to_point(f, k, bx, by, cycle)
 
 
@@ -123,7 +129,8 @@ def body_neck_to_point(f, k, tx, ty):
 def body_neck_to_ball(f, k):
     """Bhv_BodyNeckToBall::execute (librcsc rcsc/action/basic_actions.cpp): Bhv_BodyNeckToPoint(ball pos + vel)."""
     b = f.ball
-    return body_neck_to_point(f, k, b.x + b.vx, b.y + b.vy)
+    vx, vy = wm_ball_velocity(f, k)
+    return body_neck_to_point(f, k, b.x + vx, b.y + vy)
 
 
 @njit(cache=True)
@@ -148,7 +155,8 @@ def neck_body_to_point(f, k, tx, ty, angle_buf=0.0):
 def neck_body_to_ball(f, k, angle_buf=0.0):
     """Bhv_NeckBodyToBall::execute (librcsc rcsc/action/basic_actions.cpp): Bhv_NeckBodyToPoint(ball pos + vel)."""
     b = f.ball
-    return neck_body_to_point(f, k, b.x + b.vx, b.y + b.vy, angle_buf)
+    vx, vy = wm_ball_velocity(f, k)
+    return neck_body_to_point(f, k, b.x + vx, b.y + vy, angle_buf)
 
 
 # --------------------------------------------------------------------------- stop
@@ -344,7 +352,7 @@ def _gtp_adjust_dash(f, k, tx, ty, dist_thr, max_dash_power, cycle, save_recover
             if save_recovery:
                 available = max(0.0, stamina - RECOVER_DEC_THR_VALUE - 1.0)
             else:
-                available = stamina + P.EXTRA_STAMINA
+                available = stamina + P.AGENT_EXTRA_STAMINA
             power = min(available, max_dash_power)
             power = min(power, required_power)
             power = min(power, P.MAX_DASH_POWER)
@@ -433,7 +441,7 @@ def _gtp_dash(f, k, tx, ty, max_dash_power, dash_speed, cycle, save_recovery, ba
     s = math.sin(a)
     rel_x = c * (tx - ix) - s * (ty - iy)
     first_speed = calc_first_term_geom_series(rel_x, P.PLAYER_DECAY, cycle)
-    first_speed = min(max(first_speed, -P.PLAYER_SPEED_MAX), P.PLAYER_SPEED_MAX)
+    first_speed = min(max(first_speed, -P.AGENT_PLAYER_SPEED_MAX), P.AGENT_PLAYER_SPEED_MAX)
     if dash_speed > 0.0:
         if first_speed > 0.0:
             first_speed = min(first_speed, dash_speed)

@@ -8,6 +8,7 @@ import pytest
 from hfo_sim.engine import intercept as I
 from hfo_sim.engine import params as P
 from hfo_sim.engine import server, world
+from hfo_sim.engine import strategy as S
 from hfo_sim.engine.state import CMD_DASH, CMD_TURN, INFO_NORMAL, Batch
 
 
@@ -44,6 +45,7 @@ def intercept_until_kickable(f, k, max_cycles=60):
     for c in range(max_cycles):
         if world.is_kickable(f, k):
             return c
+        S.update_lines(f, k)                # the world model's lines, every cycle before deciding
         I.body_intercept(f, k)
         step(f)
     return -1
@@ -149,23 +151,16 @@ def test_kickable_teammate_and_opponent_give_reach_zero():
     # an opponent 1.2 m from the ball (> 1.085) counts as kickable for a viewer 5 m away:
     # 1.085 + min(0.25, 0.02 * 5) + min(0.25, 0.02 * 6.2) = 1.309
     b, f = scene(1, 1, [(-5.0, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
-    assert I.exist_kickable_opponent(f, 0)
+    assert S.exist_kickable_opponent(f, 0)
     assert I.opponent_reach_cycle(f, 0) == 0 and I.fastest_opponent(f, 0) == 1
     # and the viewer's world model then holds the ball still (setOpponentControlEffect)
-    assert I.agent_ball_vel(f, 0) == (0.0, 0.0)
+    assert S.wm_ball_velocity(f, 0) == (0.0, 0.0)
     assert (b.intercept[0, 0]["ball_vx"], b.intercept[0, 0]["ball_vy"]) == (0.0, 0.0)
     # but not for a viewer 1.1 m from the ball: 1.085 + 0.022 + 0.046 = 1.153 < 1.2
     b, f = scene(1, 1, [(-1.1, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
-    assert not I.exist_kickable_opponent(f, 0)
-    assert I.agent_ball_vel(f, 0) == (1.0, 0.0)
+    assert not S.exist_kickable_opponent(f, 0)
+    assert S.wm_ball_velocity(f, 0) == (1.0, 0.0)
     assert I.opponent_reach_cycle(f, 0) > 0
-
-
-def test_offside_line_is_the_second_deepest_opponent_or_the_ball():
-    b, f = scene(1, 2, [(10.0, 0.0, 0.0), (50.0, 0.0, 0.0), (40.0, 5.0, 180.0)], (0.0, 0.0))
-    assert I.offside_line_x(f, 0) == pytest.approx(40.0)      # the goalie at 50 is the deepest
-    b.ball[0]["x"], b.ball[0]["vx"] = 44.0, 0.5
-    assert I.offside_line_x(f, 0) == pytest.approx(44.5)      # the ball's next x when further
 
 
 # --------------------------------------------------------------------------- caching
