@@ -62,6 +62,11 @@ PLAYER = np.dtype([
     # updateTheirDefenseLine = offsideLineX in PlayOn), and agent2d Strategy::get_normal_dash_power's
     # static recover mode: per agent process in HFO, so kept across trials (see engine/strategy.py)
     ("our_defense_line_x", "f8"), ("their_defense_line_x", "f8"), ("recover_mode", "b1"),
+    # librcsc WorldModel::lastKickerSide (updateLastKicker, engine/intercept.py): the side (+1/-1, 0
+    # neutral) the agent believes kicked last, and the ball state it saw last cycle (BallObject's state
+    # record, with the believed velocity) and when; per agent process in HFO, so kept across trials
+    ("last_kicker_side", "i1"), ("lk_time", "i4"),
+    ("lk_ball_x", "f8"), ("lk_ball_y", "f8"), ("lk_ball_vx", "f8"), ("lk_ball_vy", "f8"),
 ], align=True)
 
 BALL = np.dtype([
@@ -163,6 +168,7 @@ class Batch:
                 pl["goalie"][:, k] = dfn[k - n_off] == 1
         pl["enabled"] = True
         pl["action"] = -1
+        pl["lk_time"] = -1
         pl["stamina"] = P.STAMINA_MAX
         pl["effort"] = P.EFFORT_MAX
         pl["recovery"] = 1.0
