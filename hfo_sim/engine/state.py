@@ -120,10 +120,11 @@ INTERCEPT = np.dtype([
     ("fastest_mate", "i2"), ("second_mate", "i2"),   # slots, -1 none
     ("fastest_opp", "i2"), ("second_opp", "i2"),
     ("ball_vx", "f8"), ("ball_vy", "f8"),   # the ball's velocity in the agent's world model
+    ("last_kicker_side", "i1"),            # the agent's lastKickerSide the table was computed with
 ], align=True)
-#: the intercept snapshot: time, ball (x, y, vx, vy), last kicker side, noise, then per slot
+#: the intercept snapshot: time, ball (x, y, vx, vy), noise, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled
-INTERCEPT_SNAP_HEAD = 7
+INTERCEPT_SNAP_HEAD = 6
 INTERCEPT_SNAP_SLOT = 10
 
 #: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records;
@@ -138,7 +139,7 @@ class Batch:
     Arrays: ``players`` (B, n_off + n_def) of :data:`PLAYER`, ``ball`` (B,) of
     :data:`BALL`, ``game`` (B,) of :data:`GAME`; the agents' intercept tables
     ``intercept`` (B, n) of :data:`INTERCEPT`, ``intercept_info`` (B, n,
-    INTERCEPT_INFO_MAX) of :data:`INTERCEPT_INFO`, ``intercept_snap`` (B, 7 + 10 n).
+    INTERCEPT_INFO_MAX) of :data:`INTERCEPT_INFO`, ``intercept_snap`` (B, 6 + 10 n).
     Construction only allocates and sets identities;
     :func:`hfo_sim.engine.trial.reset_field` starts a trial.
     """
