@@ -12,10 +12,10 @@ reach cycle, then turn cycles, as the source sorts it).
 
 Caching: a table is computed on first use in a cycle and reused by every behaviour of
 that agent in the same cycle. Validity is checked against a snapshot of everything the
-tables read (``f.ic_snap``: time, ball, last kicker side, noise, and per slot position,
-velocity, body, stamina, effort, recovery, capacity, enabled): any change (the next cycle,
-a trial reset, a scene edited by hand) recomputes every slot's table, so no reset hook is
-needed. :func:`update_intercept` computes one agent's table if needed. A mirrored field
+tables read (``f.ic_snap``: time, ball, noise, and per slot position, velocity, body,
+stamina, effort, recovery, capacity, enabled; and the agent's own last-kicker belief):
+any change (the next cycle, a trial reset, a scene edited by hand) recomputes, so no
+reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A mirrored field
 (:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own (sharing the real
 field's would stay correct but recompute at every switch of frame).
 
@@ -26,8 +26,8 @@ default player type, which the agents model with librcsc's compiled-in values
 (``params.AGENT_PLAYER_SPEED_MAX`` 1.2, ``AGENT_EXTRA_STAMINA`` 0). The agents know the
 server's noise parameters: ``ball_rand`` 0.05 and ``player_rand`` 0.1 times
 ``game.noise`` (HFO's --deterministic sends 0). ``WorldModel::lastKickerSide`` is
-``game.last_kicker_side`` (the side of the last player whose kick took effect, set by
-the server). When an opponent can kick the ball and the viewer cannot, librcsc's world
+``f.pl[k].last_kicker_side``, kept by :func:`update_last_kicker` (a port of
+WorldModel::updateLastKicker). When an opponent can kick the ball and the viewer cannot, librcsc's world
 model zeroes the ball's velocity before deciding
 (:func:`hfo_sim.engine.strategy.wm_ball_velocity`); the viewer's predictions here use
 that velocity (stored in ``f.ic[k].ball_vx/ball_vy``). Body_Intercept reads
@@ -52,8 +52,9 @@ Ported (librcsc as HFO pins it):
   long-step turn-dash variants are compiled out in the source (#if 0) and not ported);
 - ``rcsc/player/player_intercept.cpp``: PlayerIntercept::predict,
   canReachAfterTurnDash, predictTurnCycle, canReachAfterDash, predictFinal;
-- (the world-model pieces existKickableTeammate / existKickableOpponent, the
-  opponent-control effect and offsideLineX are :mod:`hfo_sim.engine.strategy`'s);
+- ``rcsc/player/world_model.cpp``: updateLastKicker → :func:`update_last_kicker` (the other
+  world-model pieces, existKickableTeammate / existKickableOpponent, the opponent-control
+  effect and offsideLineX, are :mod:`hfo_sim.engine.strategy`'s);
 - ``rcsc/action/body_intercept2009.cpp`` (Body_Intercept is its typedef): execute,
   doKickableOpponentCheck, getBestIntercept, doWaitTurn, doInertiaDash →
   :func:`body_intercept`.
@@ -305,7 +306,7 @@ def _ball_point(f, k, n):
 def _goalie_mode(f, k, bx, by, x_thr, y_thr):
     """The recurring ``goalie_mode`` test: k is a goalie, the last kick was not ours, the ball inside our area."""
     p = f.pl[k]
-    return p.goalie and f.game.last_kicker_side != p.side and bx < x_thr and abs(by) < y_thr
+    return p.goalie and p.last_kicker_side != p.side and bx < x_thr and abs(by) < y_thr
 
 
 @njit(cache=True)
@@ -954,7 +955,7 @@ def _can_back_dash_chase(f, k, cycle, angle_diff):
     p = f.pl[k]
     if angle_diff < BACK_DASH_THR_ANGLE:
         return False
-    opp_kick = f.game.last_kicker_side != p.side
+    opp_kick = p.last_kicker_side != p.side
     if (not p.goalie or not opp_kick) and cycle >= BACK_DASH_MAX_CYCLE:
         return False
     if p.goalie and opp_kick and cycle >= BACK_DASH_MAX_CYCLE:
@@ -1198,6 +1199,129 @@ def _self_predict(f, k, max_cycle, info):
     return n
 
 
+# =========================================================================== WorldModel::updateLastKicker
+
+LK_KICKER_DIST = P.BALL_SPEED_MAX * 2.0      # updateLastKicker: a kicker within 6 m of the ball
+LK_SPEED_UP = 0.1                            # the ball's velocity "changed": 0.1 faster, ...
+LK_SLOW_RATE = 0.5                           # ... slower than half the decayed speed, ...
+LK_TURN_MIN_SPEED = 0.5                      # ... or turned by more than 20 deg at more than 0.5 m/cycle
+LK_TURN_ANGLE = 20.0
+LK_NEAR_DIST2 = P.BALL_SPEED_MAX ** 2         # a player within 3 m of the ball's last position ...
+LK_NEAREST_MARGIN = 3.0                      # ... the nearest by 3 m, within kickable + one dash of it
+LK_KICKABLE_MOVE = P.KICKABLE_AREA + P.REAL_SPEED_MAX * P.PLAYER_DECAY ** 2
+
+
+@njit(cache=True)
+def _last_kicker(f, k, vx, vy):
+    """The new lastKickerSide of agent k (WorldModel::updateLastKicker in PlayOn); (vx, vy) the believed ball velocity."""
+    p = f.pl[k]
+    side = p.last_kicker_side
+    if p.kicked:
+        return p.side
+    n = f.pl.shape[0]
+    order = np.empty(2 * n, np.int64)
+    nm = _sorted_from_ball(f, k, _TEAMMATES, order)
+    no = _sorted_from_ball(f, k, _OPPONENTS, order[nm:])
+    n_all = nm + no
+    n_kickers = 0
+    kicker = -1
+    kick_mate = False
+    kick_opp = False
+    for i in range(n_all):
+        q = f.pl[order[i]]
+        if q.kicked and _dist_ball(f, order[i]) < LK_KICKER_DIST:
+            n_kickers += 1
+            kicker = order[i]
+            if q.side == p.side:
+                kick_mate = True
+            else:
+                kick_opp = True
+    pvx = p.lk_ball_vx
+    pvy = p.lk_ball_vy
+    angle_diff = abs(normalize_angle(atan2_deg(vy, vx) - atan2_deg(pvy, pvx)))
+    prev_speed = math.sqrt(pvx * pvx + pvy * pvy)
+    cur_speed = math.sqrt(vx * vx + vy * vy)
+    changed = (cur_speed > prev_speed + LK_SPEED_UP or cur_speed < prev_speed * P.BALL_DECAY * LK_SLOW_RATE
+               or (prev_speed > LK_TURN_MIN_SPEED and angle_diff > LK_TURN_ANGLE))
+    if changed and n_kickers > 0:
+        if n_kickers == 1:
+            return p.side if f.pl[kicker].side == p.side else -p.side
+        if kick_mate and kick_opp:
+            return 0
+        if not kick_opp:
+            return p.side
+        return -p.side
+    if changed:
+        exist_mate = False
+        exist_opp = False
+        nearest = -1
+        min_d2 = math.inf
+        second_d2 = math.inf
+        for i in range(n_all):                 # allPlayers() without self: teammates, then opponents
+            j = order[i]
+            q = f.pl[j]
+            d2 = (q.x - p.lk_ball_x) ** 2 + (q.y - p.lk_ball_y) ** 2
+            if d2 < LK_NEAR_DIST2:
+                if q.side == p.side:
+                    exist_mate = True
+                else:
+                    exist_opp = True
+            if d2 < second_d2:
+                second_d2 = d2
+                if second_d2 < min_d2:
+                    min_d2, second_d2 = second_d2, min_d2
+                    nearest = j
+        min_d = math.sqrt(min_d2)
+        second_d = math.sqrt(second_d2)
+        if nearest >= 0 and min_d < P.BALL_SPEED_MAX and min_d < second_d - LK_NEAREST_MARGIN:
+            q = f.pl[nearest]
+            if math.sqrt((q.x - p.lk_ball_x) ** 2 + (q.y - p.lk_ball_y) ** 2) < LK_KICKABLE_MOVE:
+                return p.side if q.side == p.side else -p.side
+        if exist_mate and exist_opp:
+            return 0
+    if n_kickers > 0 and kick_mate:
+        return p.side
+    return side
+
+
+@njit(cache=True)
+def update_last_kicker(f, k):
+    """WorldModel::updateLastKicker (librcsc rcsc/player/world_model.cpp) for agent k, once per cycle.
+
+    Who kicked the ball last, as k believes (the side, +1/-1, or 0 neutral), in
+    ``f.pl[k].last_kicker_side``; it decides the goalie's catch mode in the intercept
+    predictions. In order: k kicked -> its side; the ball's believed velocity changed
+    (0.1 faster, under half the decayed speed, or turned > 20 deg at > 0.5 m/cycle) and
+    other players within 6 m of the ball kicked -> their side (neutral when both
+    sides); else a change with one player (not k) clearly nearest (3 m closer than the
+    next, within 3 m) to the ball's last position and within kickable area + one dash of
+    it -> its side, or neutral with players of both sides within 3 m; else a teammate
+    kicker -> our side; otherwise unchanged. Then k's ball record is this cycle's
+    believed ball (position, :func:`hfo_sim.engine.strategy.wm_ball_velocity`).
+
+    Call it every cycle for every agent before its decision (as agent2d's world model
+    does, with :func:`hfo_sim.engine.strategy.update_lines`); :func:`update_intercept`
+    calls it if it has not run this cycle. Kept across trials (one agent process).
+
+    Choices: "kicked" is ``p.kicked`` (a kick that took effect last cycle; librcsc's self
+    flag is "my last command was a kick" and the fullstate 'k' flag lasts one to two
+    cycles after any kick command). Nobody tackles. The first update compares with
+    librcsc's initial record (ball at rest at (0, 0)).
+    """
+    p = f.pl[k]
+    b = f.ball
+    if p.lk_time == f.game.time and p.lk_ball_x == b.x and p.lk_ball_y == b.y:
+        return p.last_kicker_side
+    vx, vy = wm_ball_velocity(f, k)
+    p.last_kicker_side = _last_kicker(f, k, vx, vy)
+    p.lk_time = f.game.time
+    p.lk_ball_x = b.x
+    p.lk_ball_y = b.y
+    p.lk_ball_vx = vx
+    p.lk_ball_vy = vy
+    return p.last_kicker_side
+
+
 # =========================================================================== InterceptTable
 
 @njit(cache=True)
@@ -1243,8 +1367,7 @@ def _snapshot_check(f):
     """Compare the field with the snapshot the tables were computed from; on change store it and invalidate all."""
     s = f.ic_snap
     same = True
-    vals = (float(f.game.time), f.ball.x, f.ball.y, f.ball.vx, f.ball.vy, float(f.game.last_kicker_side),
-            f.game.noise)
+    vals = (float(f.game.time), f.ball.x, f.ball.y, f.ball.vx, f.ball.vy, f.game.noise)
     for i in range(INTERCEPT_SNAP_HEAD):
         if s[i] != vals[i]:
             same = False
@@ -1326,6 +1449,7 @@ def _compute_table(f, k):
     t.fastest_opp = -1
     t.second_opp = -1
     t.ball_vx, t.ball_vy = wm_ball_velocity(f, k)
+    t.last_kicker_side = f.pl[k].last_kicker_side
     bc = np.empty((BALL_CACHE_LEN, 2))
     nbc = _create_ball_cache(f, k, bc)
     # predictSelf
@@ -1354,9 +1478,13 @@ def _compute_table(f, k):
 
 @njit(cache=True)
 def update_intercept(f, k):
-    """InterceptTable::update for the agent in slot k, unless already computed for this field state."""
+    """InterceptTable::update for the agent in slot k, unless already computed for this field state.
+
+    Runs k's :func:`update_last_kicker` first if it has not run this cycle.
+    """
+    update_last_kicker(f, k)
     _snapshot_check(f)
-    if not f.ic[k].valid:
+    if not f.ic[k].valid or f.ic[k].last_kicker_side != f.pl[k].last_kicker_side:
         _compute_table(f, k)
 
 
@@ -1497,7 +1625,7 @@ def _best_intercept(f, k, save_recovery):
     speed_max = P.REAL_SPEED_MAX * 0.9
     opp_min = t.opp_reach
     mate_min = t.mate_reach
-    opp_kick = f.game.last_kicker_side != p.side
+    opp_kick = p.last_kicker_side != p.side
     offside_x = f.pl[k].their_defense_line_x      # WorldModel::offsideLineX (strategy.update_lines)
     attacker_best = -1
     attacker_score = 0.0
@@ -1739,7 +1867,7 @@ def _inertia_dash(f, k, tx, ty, reach, power, angle, save_recovery, face_x, face
     dn = P.BALL_DECAY ** reach
     bvx = wvx * dn
     bvy = wvy * dn
-    if (not p.goalie or f.game.last_kicker_side == p.side) and abs(p.body) < 50.0:
+    if (not p.goalie or p.last_kicker_side == p.side) and abs(p.body) < 50.0:
         buf = 0.3
         if reach >= 8:
             buf = 0.0

@@ -1,10 +1,13 @@
 """librcsc's InterceptTable and Body_Intercept2009 (hfo_sim.engine.intercept) against the server's physics."""
 
+import json
 import math
+import os
 
 import numpy as np
 import pytest
 
+from hfo_sim.engine import frame as FR
 from hfo_sim.engine import intercept as I
 from hfo_sim.engine import params as P
 from hfo_sim.engine import server, world
@@ -25,6 +28,14 @@ def scene(n_off, n_def, players, ball, ball_vel=(0.0, 0.0)):
     b.ball[0]["vx"], b.ball[0]["vy"] = ball_vel
     b.game[0]["prev_bx"], b.game[0]["prev_by"] = ball      # inside the HFO area: no referee end
     return b, b.field(0)
+
+
+def believe_last_kicker(b, k, side):
+    """Set what agent k believes kicked last, as if its world model had updated it this cycle."""
+    p = b.players[0, k]
+    p["last_kicker_side"] = side
+    p["lk_time"] = b.game[0]["time"]
+    p["lk_ball_x"], p["lk_ball_y"] = b.ball[0]["x"], b.ball[0]["y"]
 
 
 def infos(b, f, k):
@@ -107,7 +118,7 @@ def test_goalie_uses_the_catchable_area_after_an_opponent_kick():
     # the defense goalie (slot 1) in its own frame, our goal at x = -52.5; the ball 1.1 m away at rest
     for last_kicker, catch in ((1, True), (0, True), (-1, False)):
         b, f = scene(1, 1, [(20.0, 20.0, 0.0), (-50.0, 0.0, 0.0)], (-48.9, 0.0))
-        b.game[0]["last_kicker_side"] = last_kicker
+        believe_last_kicker(b, 1, last_kicker)
         first = infos(b, f, 1)[0]
         if catch:       # within catchable_area 1.3 - 0.15: no dash needed
             assert (first["turn"], first["dash"]) == (1, 0)
@@ -161,6 +172,64 @@ def test_kickable_teammate_and_opponent_give_reach_zero():
     assert not S.exist_kickable_opponent(f, 0)
     assert S.wm_ball_velocity(f, 0) == (1.0, 0.0)
     assert I.opponent_reach_cycle(f, 0) > 0
+
+
+# --------------------------------------------------------------------------- last kicker
+
+def test_last_kicker_follows_kicks_and_a_ball_bouncing_off_a_player():
+    # attacker 0 watches; attacker 1 next to the ball, the defender far away
+    b, f = scene(2, 1, [(-20.0, 0.0, 0.0), (0.0, -0.7, 90.0), (30.0, 0.0, 180.0)], (0.0, 0.0))
+    pl = b.players[0]
+    for k in range(3):
+        I.update_last_kicker(f, k)
+    assert list(pl["last_kicker_side"]) == [0, 0, 0]          # the ball at rest: nothing changed
+    # attacker 1 kicks the ball toward the defender: everybody sees the offense kick it
+    world.command_kick(f, 1, 100.0, -90.0)
+    step(f)
+    assert pl[1]["kicked"]
+    for k in range(3):
+        assert I.update_last_kicker(f, k) == 1
+    # the ball rolls into the defender's body and bounces off; but once the defender can kick it, the
+    # watchers' world model holds the ball still (opponent control), so the bounce goes unnoticed
+    for _ in range(40):
+        step(f)
+        for k in range(3):
+            I.update_last_kicker(f, k)
+        if b.ball[0]["vx"] < 0.0:
+            break
+    assert b.ball[0]["vx"] < 0.0
+    assert pl[0]["last_kicker_side"] == 1
+    # a second call in the same cycle changes nothing (the ball record is this cycle's)
+    assert I.update_last_kicker(f, 0) == 1
+
+
+def test_last_kicker_is_the_player_the_ball_bounced_off():
+    # the ball rolls into attacker 1; attacker 0 believed the defense kicked last
+    b, f = scene(2, 1, [(-20.0, 0.0, 0.0), (10.0, 0.0, 180.0), (30.0, 20.0, 180.0)], (5.0, 0.0), (1.0, 0.0))
+    pl = b.players[0]
+    for k in range(3):
+        believe_last_kicker(b, k, -1)
+        pl[k]["lk_ball_vx"] = 1.0
+    for _ in range(20):
+        step(f)
+        for k in range(3):
+            I.update_last_kicker(f, k)
+        if b.ball[0]["vx"] < 0.0:
+            break
+    assert b.ball[0]["vx"] < 0.0                           # bounced
+    assert pl[0]["last_kicker_side"] == 1                 # attacker 1 was clearly nearest: "our" kick
+    assert pl[2]["last_kicker_side"] == -1                # the defender: an opponent controlled it, unchanged
+    assert pl[1]["last_kicker_side"] == -1                # attacker 1 never credits itself (self is skipped)
+
+
+def test_last_kicker_is_our_side_after_our_own_kick():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), (30.0, 0.0, 180.0)], (0.7, 0.0))
+    believe_last_kicker(b, 0, -1)
+    world.command_kick(f, 0, 50.0, 0.0)
+    step(f)
+    assert I.update_last_kicker(f, 0) == 1
+    # the goalie (slot 1) is 30 m away: for it too the ball's change comes from an opponent kicker
+    assert I.update_last_kicker(f, 1) == 1
 
 
 # --------------------------------------------------------------------------- caching
@@ -258,3 +327,76 @@ def test_tired_player_has_no_normal_solution_and_goes_to_the_ball_final_point():
     assert (p["cmd"], p["cmd_a"], p["cmd_b"]) == (CMD_DASH, pytest.approx(49.0), 0.0)
     b.players[0, 0]["stamina"] = 8000.0
     assert I.self_reach_cycle(f, 0) < 1000
+
+
+# --------------------------------------------------------------------------- against librcsc itself
+
+REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "intercept_reference.json")
+VIEW_SLOT = {"l7": 0, "r1g": 3, "r2": 4}       # attacker 7, the goalie, defender 2 (3 attackers, then defense)
+
+
+def reference_field(case):
+    """The Batch of a reference case, in the viewer's own frame (the defense's mirrored), with the
+    reference's own memory-dependent beliefs (last kicker, offside line) set for the viewer."""
+    b = Batch(1, 3, case["n_def"], noise=bool(case["noise"]))
+    pl = b.players[0]
+    for i, (x, y, vx, vy, body, st, ef, rc, cap) in enumerate(case["players"]):
+        p = pl[i]
+        p["x"], p["y"], p["vx"], p["vy"], p["body"] = x, y, vx, vy, body
+        p["stamina"], p["effort"], p["recovery"], p["capacity"] = st, ef, rc, cap
+        p["kicked"] = bool(case["kicked"][i])
+    b.ball[0]["x"], b.ball[0]["y"], b.ball[0]["vx"], b.ball[0]["vy"] = case["ball"]
+    if case["view"] != "l7":
+        m = Batch(1, 3, case["n_def"], noise=bool(case["noise"]))
+        FR.mirror_into(b.field(0), m.field(0))
+        b = m
+    k = VIEW_SLOT[case["view"]]
+    believe_last_kicker(b, k, case["ref"]["last_kicker"])
+    b.players[0, k]["their_defense_line_x"] = case["ref"]["offside_x"]
+    return b, b.field(0), k
+
+
+def test_matches_librcsc_on_reference_scenes():
+    """librcsc's own InterceptTable and Body_Intercept2009 answers for random scenes (3 attackers, 1 or 2
+    defenders, viewed by attacker 7, the goalie and defender 2, with and without the noise parameters):
+    every reach cycle, fastest player, InterceptInfo and command is the same.
+
+    intercept_reference.json was produced by librcsc built as HFO pins it (an offline PlayerAgent fed
+    fullstate messages); the harness is not part of the project.
+    """
+    with open(REFERENCE) as fo:
+        cases = json.load(fo)["cases"]
+    n = 0
+    for case in cases:
+        task, ref = case["task"], case["ref"]
+        if task[0] not in ("table", "intercept"):
+            continue
+        b, f, k = reference_field(case)
+        assert S.wm_ball_velocity(f, k) == pytest.approx(tuple(ref["ball_vel"]), abs=1e-12)
+        if task[0] == "table":
+            t = b.intercept[0, k]
+            I.update_intercept(f, k)
+            reach = [t[name] for name in ("self_reach", "self_exhaust_reach", "mate_reach", "second_mate_reach",
+                                          "goalie_reach", "opp_reach", "second_opp_reach")]
+            assert reach == ref["reach"], case
+            assert [t[name] for name in ("fastest_mate", "second_mate", "fastest_opp", "second_opp")] == ref["slots"]
+            assert t["n_info"] == len(ref["info"])
+            for r, e in zip(infos(b, f, k), ref["info"]):
+                assert (r["mode"], r["turn"], r["dash"]) == tuple(e[:3])
+                mine = [r["power"], r["angle"], r["self_x"], r["self_y"], r["ball_dist"], r["stamina"]]
+                assert mine == pytest.approx(e[3:], rel=1e-9, abs=1e-9)
+            assert [S.exist_kickable_teammate(f, k), S.exist_kickable_opponent(f, k)] == [bool(v) for v in
+                                                                                           ref["exist_kickable"]]
+        else:
+            save, valid, fx, fy = task[1:]
+            if not valid:
+                fx = fy = I.NO_FACE
+            executed = I.body_intercept(f, k, bool(save), fx, fy)
+            p = b.players[0, k]
+            name = {CMD_DASH: "dash", CMD_TURN: "turn"}.get(int(p["cmd"]), "none")
+            assert [int(executed), name] == ref["cmd"][:2], case
+            assert p["cmd_a"] == pytest.approx(ref["cmd"][2], abs=1e-9)
+            if name == "dash":
+                assert p["cmd_b"] == pytest.approx(ref["cmd"][3], abs=1e-9)
+        n += 1
+    assert n >= 100

@@ -1,6 +1,8 @@
 """librcsc's body movements (hfo_sim.engine.movement) checked against the server's physics."""
 
+import json
 import math
+import os
 
 import pytest
 
@@ -206,3 +208,48 @@ def test_circle_segment_intersections():
     assert M.circle_segment_intersections(0.0, 0.0, 1.0, 2.0, 0.0, 3.0, 0.0) == 0
     assert M.circle_segment_intersections(0.0, 0.0, 1.0, -2.0, 2.0, 2.0, 2.0) == 0
     assert M.circle_segment_intersections(0.0, 0.0, 1.0, 0.5, -3.0, 0.5, 3.0) == 2
+
+
+# --------------------------------------------------------------------------- against librcsc itself
+
+REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "intercept_reference.json")
+
+
+def test_matches_librcsc_on_reference_scenes():
+    """librcsc's own Body_GoToPoint2010, Body_StopDash, Body_TurnToPoint and Body_TurnToBall commands for random
+    scenes (attacker 7's view; the opponent-control effect included): the same command and result.
+
+    The cases live in intercept_reference.json (see tests/engine/test_intercept.py).
+    """
+    with open(REFERENCE) as fo:
+        cases = json.load(fo)["cases"]
+    n = 0
+    for case in cases:
+        task, ref = case["task"], case["ref"]
+        if task[0] not in ("gtp", "stop", "turnpt", "turnball") or case["view"] != "l7":
+            continue
+        b = Batch(1, 3, case["n_def"], noise=bool(case["noise"]))
+        pl = b.players[0]
+        for i, (x, y, vx, vy, body, st, ef, rc, cap) in enumerate(case["players"]):
+            p = pl[i]
+            p["x"], p["y"], p["vx"], p["vy"], p["body"] = x, y, vx, vy, body
+            p["stamina"], p["effort"], p["recovery"], p["capacity"] = st, ef, rc, cap
+        b.ball[0]["x"], b.ball[0]["y"], b.ball[0]["vx"], b.ball[0]["vy"] = case["ball"]
+        f = b.field(0)
+        if task[0] == "gtp":
+            tx, ty, thr, power, speed, cycle, save, dir_thr = task[1:]
+            executed = M.go_to_point(f, 0, tx, ty, thr, power, speed, cycle, bool(save), dir_thr)
+        elif task[0] == "stop":
+            executed = M.stop_dash(f, 0, bool(task[1]))
+        elif task[0] == "turnpt":
+            executed = M.turn_to_point(f, 0, task[1], task[2], task[3])
+        else:
+            executed = M.turn_to_ball(f, 0, task[1])
+        c, a, d = cmd(pl[0])
+        name = {CMD_DASH: "dash", CMD_TURN: "turn"}.get(c, "none")
+        assert [int(executed), name] == ref["cmd"][:2], case
+        assert a == pytest.approx(ref["cmd"][2], abs=1e-9)
+        if name == "dash":
+            assert d == pytest.approx(ref["cmd"][3], abs=1e-9)
+        n += 1
+    assert n >= 40
