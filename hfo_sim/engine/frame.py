@@ -41,7 +41,6 @@ def mirror_into(f, m):
     m.game.time = f.game.time
     m.game.status = f.game.status
     m.game.noise = f.game.noise
-    m.game.last_kicker_side = f.game.last_kicker_side
 
 
 @njit(cache=True)

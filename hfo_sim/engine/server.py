@@ -114,7 +114,6 @@ def _kick(f, k, power, direction):
     b.ay += accy
     p.kicked = True
     f.game.kicks += 1
-    f.game.last_kicker_side = p.side            # what librcsc's updateLastKicker sees under fullstate
 
 
 @njit(cache=True)

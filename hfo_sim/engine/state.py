@@ -89,9 +89,6 @@ GAME = np.dtype([
     ("rng", "u8", (4,)),
     # tallies of the trial
     ("kicks", "i4"),
-    # librcsc WorldModel::lastKickerSide under fullstate: the side (+1/-1) of the player whose
-    # kick last took effect, 0 (NEUTRAL) since the trial began
-    ("last_kicker_side", "i1"),
 ], align=True)
 
 #: librcsc InterceptInfo (rcsc/player/intercept_table.h): one way for the agent to get the ball.

@@ -87,4 +87,3 @@ def reset_field(f):
     g.holder_side = 0
     g.holder_unum = -1
     g.kicks = 0
-    g.last_kicker_side = 0
