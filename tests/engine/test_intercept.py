@@ -1,4 +1,15 @@
-"""librcsc's InterceptTable and Body_Intercept2009 (hfo_sim.engine.intercept) against the server's physics."""
+"""librcsc's InterceptTable, updateLastKicker and Body_Intercept2009 (hfo_sim.engine.intercept).
+
+- against librcsc itself: ``intercept_reference.json`` holds random scenes (3 attackers and 1 or 2
+  defenders, seen by attacker 7, the goalie and defender 2, with and without the server's noise
+  parameters) with what librcsc as HFO pins it answered (the whole InterceptTable with its
+  InterceptInfo list, Body_Intercept2009's command; Body_GoToPoint2010 / Body_StopDash /
+  Body_TurnTo* for test_movement.py), produced by an offline librcsc PlayerAgent fed fullstate
+  messages (the harness is not part of the project);
+- physics: the predicted reach cycles against what the server does when the player runs
+  Body_Intercept every cycle (noise off), hand-made scenes for the fastest players, the goalie's
+  catch mode, the last-kicker belief and the caching.
+"""
 
 import json
 import math

@@ -1,4 +1,5 @@
-"""librcsc's body movements (hfo_sim.engine.movement) checked against the server's physics."""
+"""librcsc's body movements (hfo_sim.engine.movement): against the server's physics, hand-worked values
+of the source's formulas, and librcsc's own commands for random scenes (intercept_reference.json)."""
 
 import json
 import math
