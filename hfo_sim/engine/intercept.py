@@ -15,9 +15,9 @@ that agent in the same cycle. Validity is checked against a snapshot of everythi
 tables read (``f.ic_snap``: time, ball, noise, and per slot position, velocity, body,
 stamina, effort, recovery, capacity, enabled; and the agent's own last-kicker belief):
 any change (the next cycle, a trial reset, a scene edited by hand) recomputes, so no
-reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A mirrored field
-(:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own (sharing the real
-field's would stay correct but recompute at every switch of frame).
+reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A
+mirrored field (:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own
+(sharing the real field's would stay correct but recompute at every switch of frame).
 
 Fullstate (HFO): every object is seen every cycle, so posCount / seenPosCount / velCount
 are 0, nobody is a ghost, nobody tackles (tackling is not modelled); the branches that
@@ -27,12 +27,20 @@ default player type, which the agents model with librcsc's compiled-in values
 server's noise parameters: ``ball_rand`` 0.05 and ``player_rand`` 0.1 times
 ``game.noise`` (HFO's --deterministic sends 0). ``WorldModel::lastKickerSide`` is
 ``f.pl[k].last_kicker_side``, kept by :func:`update_last_kicker` (a port of
-WorldModel::updateLastKicker). When an opponent can kick the ball and the viewer cannot, librcsc's world
-model zeroes the ball's velocity before deciding
+WorldModel::updateLastKicker). When an opponent can kick the ball and the viewer cannot,
+librcsc's world model zeroes the ball's velocity before deciding
 (:func:`hfo_sim.engine.strategy.wm_ball_velocity`); the viewer's predictions here use
 that velocity (stored in ``f.ic[k].ball_vx/ball_vy``). Body_Intercept reads
 ``offsideLineX`` from the player record, where :func:`hfo_sim.engine.strategy.update_lines`
 stores this cycle's value (call it first, as agent2d's world model does every cycle).
+
+Per agent and cycle, before its decision (agent2d's WorldModel::updateJustBeforeDecision
+order): :func:`hfo_sim.engine.strategy.update_lines`, then :func:`update_last_kicker`
+(:func:`update_intercept` runs it if it was not), then the behaviours.
+
+Checked against librcsc itself (an offline PlayerAgent of the pinned librcsc fed fullstate
+messages): every table value, InterceptInfo and command on thousands of random scenes and
+along simulated trajectories (tests/engine/intercept_reference.json keeps 204 of them).
 
 Units: metres, cycles, m/cycle, degrees; the agent's own frame (our goal at x = -52.5).
 
