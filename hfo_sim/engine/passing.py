@@ -27,13 +27,11 @@ not model communication here.
 
 Routes live in a (n, N_ROUTE_FIELDS) float array, columns ``R_*``.
 
-World-model pieces this needs and :mod:`hfo_sim.engine.world` lacks are ported here:
-WorldModel::updateTheirDefenseLine + updateOffsideLine (-> :func:`offside_line_x`) and
-updateOurDefenseLine (-> :func:`our_defense_line_x`), WorldModel::getPlayerNearestTo,
-existOpponentIn(Sector2D) and dirRangeCount.
-Choice: both lines are computed from this cycle only; librcsc also damps a line that moved by
-5-13 m since the last cycle (moves 1 m toward the new value), a memory we do not keep. It matters
-only right after a jump of the line (e.g. the ball kicked back past the last defender).
+World-model pieces: offsideLineX and ourDefenseLineX are read from the player record, where
+:func:`hfo_sim.engine.strategy.update_lines` (librcsc WorldModel::updateJustBeforeDecision, with
+its smoothing by last cycle's value) stores them once per cycle before the decision: the driver
+must call it first. WorldModel::getPlayerNearestTo, existOpponentIn(Sector2D) and dirRangeCount
+are ported here.
 Choice (affects decisions): ``dirRangeCount`` reads the agent's visual-memory counts per 5-degree
 direction (cycles since the direction was in the view cone, capped at 10), which depend on the
 neck and view-width actions we do not model. We take every direction as seen this cycle
@@ -60,8 +58,7 @@ Ported (bhv_force_pass.cpp unless noted):
 - Force_Pass::verify_through_pass        -> :func:`verify_through_pass`
 - Force_Pass::evaluate_routes            -> :func:`evaluate_routes`
 - Force_Pass::can_kick_by_one_step       -> :func:`can_kick_by_one_step`
-- librcsc WorldModel::updateTheirDefenseLine/updateOffsideLine -> :func:`offside_line_x`
-- librcsc WorldModel::updateOurDefenseLine                     -> :func:`our_defense_line_x`
+- librcsc WorldModel::dirRangeCount (assumed counts)             -> :func:`dir_range_count`
 
 Units: metres, m/cycle, degrees.
 """
@@ -77,8 +74,7 @@ from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (angle_diff, atan2_deg, calc_first_term_geom_series_last,
                                  calc_length_geom_series, dist, dist2, normalize_angle, polar, rotate)
 from hfo_sim.engine.kicking import smart_kick
-from hfo_sim.engine.world import (is_kickable, is_opponent, is_teammate, opponent_goalie,
-                                  self_kick_rate, sorted_from)
+from hfo_sim.engine.world import is_kickable, is_opponent, is_teammate, self_kick_rate, sorted_from
 
 # --- route record columns ------------------------------------------------------------------------
 R_TYPE = 0        # DIRECT, LEAD or THROUGH
@@ -153,14 +149,7 @@ ASSUMED_DIR_COUNT = 0
 
 # --- librcsc world-model constants ---------------------------------------------------------------
 _THEIR_PENALTY_AREA_LINE_X = P.PITCH_HALF_LENGTH - P.PENALTY_AREA_LENGTH    # 36
-_OUR_PENALTY_AREA_LINE_X = -_THEIR_PENALTY_AREA_LINE_X
 _PENALTY_AREA_WIDTH = 2.0 * P.PENALTY_AREA_HALF_WIDTH                     # 40.32
-_OFFSIDE_BALL_FAST_BACK = -1.0          # updateTheirDefenseLine: ball.vel.x below this ...
-_OFFSIDE_SPEED_RATE_FAST = 0.8          # ... speed_rate = player_speed_max * 0.8, else * 0.25
-_OFFSIDE_SPEED_RATE_SLOW = 0.25
-_OFFSIDE_MAX_VEL_SHIFT = 0.8
-_OFFSIDE_FRONT_BODY = 100.0
-_OFFSIDE_NO_GOALIE_BALL_X = 20.0
 
 
 def new_route_buffer(n_slots):
@@ -172,72 +161,14 @@ def new_route_buffer(n_slots):
 
 @njit(cache=True)
 def offside_line_x(f, k):
-    """WorldModel::offsideLineX (updateTheirDefenseLine + updateOffsideLine, librcsc) for player k, PlayOn.
-
-    The second-deepest opponent x (at least 0), each x shifted by its predicted move (vel.x > 0:
-    + min(0.8, vel.x / player_decay); else facing forward (|body| < 100): + 1.5 * speed_rate,
-    the fullstate value of -speed_rate * (posCount - 1.5)); without a goalie and the ball in
-    20 < x < 36, the deepest one if in front of the penalty-area line; then at least the ball's
-    next x. Choice: no damping by last cycle's line (module docstring).
-    """
-    speed_rate = P.PLAYER_SPEED_MAX * (_OFFSIDE_SPEED_RATE_FAST if f.ball.vx < _OFFSIDE_BALL_FAST_BACK
-                                       else _OFFSIDE_SPEED_RATE_SLOW)
-    first = 0.0
-    second = 0.0
-    for j in range(f.pl.shape[0]):
-        if not is_opponent(f, k, j):
-            continue
-        o = f.pl[j]
-        x = o.x
-        if o.vx > 0.0:
-            x += min(_OFFSIDE_MAX_VEL_SHIFT, o.vx / P.PLAYER_DECAY)
-        elif abs(o.body) < _OFFSIDE_FRONT_BODY:
-            x -= speed_rate * min(10.0, 0.0 - 1.5)
-        if x > second:
-            second = x
-            if second > first:
-                first, second = second, first
-    new_line = second
-    if opponent_goalie(f, k) < 0:
-        if _OFFSIDE_NO_GOALIE_BALL_X < f.ball.x < _THEIR_PENALTY_AREA_LINE_X:
-            if first < _THEIR_PENALTY_AREA_LINE_X:
-                new_line = first
-    if new_line < 0.0:
-        new_line = 0.0
-    ball_next_x = f.ball.x + f.ball.vx
-    if ball_next_x > new_line:
-        new_line = ball_next_x
-    return new_line
+    """WorldModel::offsideLineX of player k: the value :func:`hfo_sim.engine.strategy.update_lines` stored this cycle."""
+    return f.pl[k].their_defense_line_x
 
 
 @njit(cache=True)
 def our_defense_line_x(f, k):
-    """WorldModel::ourDefenseLineX (updateOurDefenseLine, librcsc) for player k.
-
-    The second-smallest x of k's team (k included), at most 0; without a goalie in the team the
-    smallest one if it is in front of our penalty-area line; at most the ball's x.
-    Choice: no damping by last cycle's line (module docstring).
-    """
-    first = 0.0
-    second = 0.0
-    has_goalie = False
-    for j in range(f.pl.shape[0]):
-        if not (j == k or is_teammate(f, k, j)):
-            continue
-        if f.pl[j].goalie:
-            has_goalie = True
-        x = f.pl[j].x
-        if x < second:
-            second = x
-            if second < first:
-                first, second = second, first
-    new_line = second
-    if not has_goalie:
-        if first > _OUR_PENALTY_AREA_LINE_X:
-            new_line = first
-    if f.ball.x < new_line:
-        new_line = f.ball.x
-    return new_line
+    """WorldModel::ourDefenseLineX of player k: the value :func:`hfo_sim.engine.strategy.update_lines` stored this cycle."""
+    return f.pl[k].our_defense_line_x
 
 
 @njit(cache=True)

@@ -66,6 +66,7 @@ from hfo_sim.engine.geom import (angle_diff, atan2_deg, bound, calc_length_geom_
 from hfo_sim.engine.intercept import self_reach_cycle
 from hfo_sim.engine.kicking import calc_max_velocity, smart_kick
 from hfo_sim.engine.player_type import cycles_to_reach_distance, player_inertia_point
+from hfo_sim.engine.strategy import wm_ball_velocity
 from hfo_sim.engine.world import is_kickable, opponent_goalie, self_kick_rate, sorted_from
 
 # --- course record columns --------------------------------------------------------------------
@@ -377,7 +378,8 @@ def shoot_courses(f, k, consider_shot_distance, courses):
 
     Empty when the ball is neither kickable nor reachable in one cycle (self reach cycle > 1),
     or, with consider_shot_distance, when the kicker is farther than 30 m from the goal centre.
-    The first ball position is the ball (kickable) or its next position. Targets: 25 points
+    The first ball position is the ball (kickable) or its next position (with the velocity the
+    agent believes: zero when an opponent controls the ball). Targets: 25 points
     from (52.5, -7.01 + m_l) to (52.5, 7.01 - m_r), m = min(1.5, 0.6 + 0.042 * distance of
     the post from the first ball position); x = self x + 1.5 when the kicker stands beyond
     x = 51.5 inside the mouth. A non-empty result is also remembered in the player record
@@ -393,8 +395,10 @@ def shoot_courses(f, k, consider_shot_distance, courses):
         fbx = f.ball.x
         fby = f.ball.y
     else:
-        fbx = f.ball.x + f.ball.vx
-        fby = f.ball.y + f.ball.vy
+        # the believed ball velocity: zero when an opponent controls the ball (strategy.wm_ball_velocity)
+        bvx, bvy = wm_ball_velocity(f, k)
+        fbx = f.ball.x + bvx
+        fby = f.ball.y + bvy
     glx = P.PITCH_HALF_LENGTH
     gly = -P.GOAL_HALF_WIDTH
     grx = P.PITCH_HALF_LENGTH

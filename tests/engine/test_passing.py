@@ -8,6 +8,7 @@ import pytest
 from hfo_sim.engine import passing as PS
 from hfo_sim.engine import server
 from hfo_sim.engine.state import CMD_KICK, CMD_NONE, Batch
+from hfo_sim.engine.strategy import update_lines
 
 
 def scene(mates=((20.0, 0.0),), defenders=((45.0, 20.0),), passer=(10.0, 0.0)):
@@ -24,6 +25,7 @@ def scene(mates=((20.0, 0.0),), defenders=((45.0, 20.0),), passer=(10.0, 0.0)):
     for i, (x, y) in enumerate(defenders):
         pl[g + 1 + i]["x"], pl[g + 1 + i]["y"], pl[g + 1 + i]["body"] = x, y, 180.0
     B.ball[0]["x"], B.ball[0]["y"] = passer[0] + 0.6, passer[1]
+    update_lines(B.field(0), 0)     # WorldModel::updateJustBeforeDecision's lines, as the driver does
     return B
 
 
@@ -43,34 +45,16 @@ def routes_of(B):
 
 # --------------------------------------------------------------------------- world-model lines
 
-def test_offside_line_hand_values():
-    # goalie 52 (facing back: unchanged); D1 at 40 moving +0.2 m/cycle: 40 + min(0.8, 0.2 / 0.4) = 40.5;
-    # D2 at 45 facing forward at rest: 45 + 1.5 * (1.05 * 0.25) = 45.39375 -> second deepest
-    B = scene(defenders=((40.0, 5.0), (45.0, -5.0)))
-    pl = B.players[0]
-    pl[3]["vx"] = 0.2
-    pl[4]["body"] = 0.0
-    assert PS.offside_line_x(B.field(0), 0) == pytest.approx(45.0 + 1.5 * 1.05 * 0.25, abs=1e-12)
-    # the ball coming back fast (vx < -1): speed rate 1.05 * 0.8
-    B.ball[0]["vx"] = -1.5
-    assert PS.offside_line_x(B.field(0), 0) == pytest.approx(45.0 + 1.5 * 1.05 * 0.8, abs=1e-12)
-    # the ball's next position beyond the line
-    B.ball[0]["x"], B.ball[0]["vx"] = 47.0, 0.5
-    assert PS.offside_line_x(B.field(0), 0) == pytest.approx(47.5)
-    # the goalie alone: the second-deepest "opponent" is librcsc's initial 0 -> the ball's next x
-    B = scene(defenders=())
-    assert PS.offside_line_x(B.field(0), 0) == pytest.approx(10.6)
-
-
-def test_our_defense_line_hand_values():
-    B = scene(mates=((20.0, 0.0),))
-    assert PS.our_defense_line_x(B.field(0), 0) == 0.0
-    # no goalie in our team: the smallest x (in front of our penalty area) ...
-    B = scene(mates=((-3.0, 5.0), (-1.0, -5.0)), passer=(5.0, 0.0))
-    assert PS.our_defense_line_x(B.field(0), 0) == -3.0
-    # ... or the ball if it is further back
-    B.ball[0]["x"] = -4.0
-    assert PS.our_defense_line_x(B.field(0), 0) == -4.0
+def test_routes_use_the_stored_offside_line():
+    """Force_Pass reads offsideLineX from the record strategy.update_lines filled (here 45: the
+    second-deepest defender); a receiver more than 1 m beyond it gets no route."""
+    B = scene()
+    assert B.players[0, 0]["their_defense_line_x"] == 45.0
+    assert len(routes_of(B)) > 0
+    B.players[0, 0]["their_defense_line_x"] = 18.9
+    assert len(routes_of(B)) == 0
+    B.players[0, 0]["their_defense_line_x"] = 19.0
+    assert len(routes_of(B)) > 0
 
 
 # --------------------------------------------------------------------------- routes
@@ -161,10 +145,12 @@ def test_receiver_argument_is_ignored_best_route_wins():
 
 
 def test_no_route_no_kick_unless_collided_with_ball():
-    """With only the goalie the offside line is the ball: a teammate ahead is 'offside', no route;
+    """With only the goalie the offside line is the ball's next x (librcsc's second-deepest
+    "opponent" is its initial 0): a teammate ahead is 'offside', no route;
     get_pass_to_player's forced pass exists but is not used."""
     B = scene(defenders=())
     f = B.field(0)
+    assert B.players[0, 0]["their_defense_line_x"] == pytest.approx(10.6)
     assert len(routes_of(B)) == 0
     found, tx, ty, speed = PS.get_pass_to_player(f, 0, 1)
     assert found and (tx, ty) == (20.0, 0.0) and speed == pytest.approx(2.1, rel=1e-12)
