@@ -38,6 +38,7 @@ Ported (shoot_generator.cpp unless noted):
 - ShootGenerator::evaluateCourses                        -> :func:`evaluate_courses`
 - ShootGenerator::ScoreCmp with std::min_element         -> :func:`best_course`
 - PlayerObject::inertiaPoint (librcsc)                   -> player_type.player_inertia_point
+(KickTable::calc_max_velocity is kick_table.calc_max_velocity, Body_SmartKick kicking.smart_kick.)
 
 Fullstate simplifications (every object seen this cycle): posCount = bodyCount = 0, no ghosts,
 so the goalie's low-direction-accuracy skip in createShoot (needs 5 < posCount < 30) never fires;
@@ -64,7 +65,8 @@ from hfo_sim.engine.field_analyzer import estimate_min_reach_cycle, predict_play
 from hfo_sim.engine.geom import (angle_diff, atan2_deg, bound, calc_length_geom_series, dist,
                                  inertia_n_step_point, polar)
 from hfo_sim.engine.intercept import self_reach_cycle
-from hfo_sim.engine.kicking import calc_max_velocity, smart_kick
+from hfo_sim.engine.kick_table import calc_max_velocity
+from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.player_type import cycles_to_reach_distance, player_inertia_point
 from hfo_sim.engine.strategy import wm_ball_velocity
 from hfo_sim.engine.world import is_kickable, opponent_goalie, self_kick_rate, sorted_from
