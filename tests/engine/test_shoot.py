@@ -225,3 +225,20 @@ def test_not_kickable_does_not_kick():
     B = scene(42.0, ball_dx=5.0)
     assert not S.do_smart_kick(B.field(0), 0)
     assert B.players[0, 0]["cmd"] == CMD_NONE
+
+
+def test_ball_one_cycle_away_generates_and_is_remembered_but_not_kicked():
+    """Not kickable but reachable in one cycle: generate runs from the ball's next position with a
+    0.1 m/cycle 'one-step speed' (no kick_step 1 course), and its first course becomes the
+    remembered one even though Body_SmartKick then fails."""
+    B = scene(42.0, ball_dx=1.8)
+    B.ball[0]["vx"] = -0.8                      # next position 1.0 m ahead: kickable next cycle
+    c = courses_of(B)
+    assert len(c) > 0
+    assert np.all(c[:, S.C_KICK_STEP] == 3)
+    p = B.players[0, 0]
+    assert (p["shoot_mem_x"], p["shoot_mem_y"], p["shoot_mem_speed"]) == (c[0, S.C_TX], c[0, S.C_TY], c[0, S.C_SPEED])
+    # the courses start from the next ball position (43.0, 0)
+    assert np.allclose(c[:, S.C_DIST], np.hypot(c[:, S.C_TX] - 43.0, c[:, S.C_TY]))
+    assert not S.do_smart_kick(B.field(0), 0)
+    assert p["cmd"] == CMD_NONE
