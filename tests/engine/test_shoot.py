@@ -156,6 +156,13 @@ def same_kick_as(B, tx, ty, speed):
     return p["cmd"], p["cmd_a"], p["cmd_b"]
 
 
+def assert_same_command(p, expected):
+    """The same command up to rounding (the kernels compiled into do_smart_kick may differ in the last bits)."""
+    assert p["cmd"] == expected[0]
+    assert p["cmd_a"] == pytest.approx(expected[1], abs=1e-9)
+    assert p["cmd_b"] == pytest.approx(expected[2], abs=1e-9)
+
+
 def test_do_smart_kick_kicks_the_best_course():
     B = scene(42.0)
     c = courses_of(scene(42.0))
@@ -163,7 +170,7 @@ def test_do_smart_kick_kicks_the_best_course():
     expected = same_kick_as(B, best[S.C_TX], best[S.C_TY], best[S.C_SPEED])
     assert S.do_smart_kick(B.field(0), 0)
     p = B.players[0, 0]
-    assert (p["cmd"], p["cmd_a"], p["cmd_b"]) == expected
+    assert_same_command(p, expected)
     assert p["cmd"] == CMD_KICK
     server.server_cycle(B.field(0))
     b = B.ball[0]
@@ -184,7 +191,7 @@ def test_far_from_goal_kicks_toward_the_remembered_first_course():
     assert (pl[0]["shoot_mem_x"], pl[0]["shoot_mem_y"]) == (first[S.C_TX], first[S.C_TY])
     expected = same_kick_as(B, first[S.C_TX], first[S.C_TY], first[S.C_SPEED])
     assert S.do_smart_kick(f, 0)
-    assert (pl[0]["cmd"], pl[0]["cmd_a"], pl[0]["cmd_b"]) == expected
+    assert_same_command(pl[0], expected)
     server.server_cycle(f)
     b = B.ball[0]
     want = math.degrees(math.atan2(first[S.C_TY] - 0.0, first[S.C_TX] - 12.6))
@@ -207,7 +214,7 @@ def test_remembered_course_persists_across_a_trial_reset():
     assert len(courses_of(B)) == 0
     expected = same_kick_as(B, first[S.C_TX], first[S.C_TY], first[S.C_SPEED])
     S.do_smart_kick(f, 0)
-    assert (p["cmd"], p["cmd_a"], p["cmd_b"]) == expected
+    assert_same_command(p, expected)
 
 
 def test_fresh_memory_is_zero_target_and_speed():
@@ -218,7 +225,7 @@ def test_fresh_memory_is_zero_target_and_speed():
     assert (p["shoot_mem_x"], p["shoot_mem_y"], p["shoot_mem_speed"]) == (0.0, 0.0, 0.0)
     expected = same_kick_as(B, 0.0, 0.0, 0.0)
     S.do_smart_kick(B.field(0), 0)
-    assert (p["cmd"], p["cmd_a"], p["cmd_b"]) == expected
+    assert_same_command(p, expected)
 
 
 def test_not_kickable_does_not_kick():
