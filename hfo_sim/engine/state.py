@@ -54,6 +54,10 @@ PLAYER = np.dtype([
     ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
     # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
     ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
+    # agent2d's FieldAnalyzer::can_shoot_from keeps its angle threshold in a function-local static set by
+    # the agent's first call (20 or 15 deg, see hfo_sim/engine/chain_action.py); 0 until then; trial
+    # resets keep it (one agent process lives for the whole HFO run)
+    ("csf_angle_thr", "f8"),
 ], align=True)
 
 BALL = np.dtype([
