@@ -52,6 +52,8 @@ Ported:
   :func:`intention_turn_to_execute`
 - bhv_normal_dribble.cpp Bhv_NormalDribble::execute                   -> :func:`bhv_normal_dribble`
 - librcsc PlayerAgent::doKick (refused when not kickable)            -> :func:`do_kick`
+- librcsc WorldModel::updateJustBeforeDecision's opponent control effect on the ball velocity
+                                                                      -> :func:`wm_ball_velocity`
 
 Fullstate simplifications: every player's posCount is 0 (all opponents count for
 can_shoot_from; the never-valid PredictPlayerObjects of absent uniform numbers, with
@@ -142,6 +144,21 @@ def do_kick(f, k, power, rel_dir):
         return False
     command_kick(f, k, power, rel_dir)
     return True
+
+
+@njit(cache=True)
+def wm_ball_velocity(f, k):
+    """The ball velocity in k's world model: zero when an opponent can kick the ball and k cannot.
+
+    WorldModel::updateJustBeforeDecision: with existKickableOpponent() and not
+    self().isKickable(), BallObject::setOpponentControlEffect sets the believed velocity to
+    0 for the whole decision. (The same as strategy.wm_ball_velocity of the formation port.)
+    Of the dribble code only doTurnToForward can run in that situation (everything else
+    needs the ball kickable or ends on the kickable opponent first).
+    """
+    if exist_kickable_opponent(f, k) and not is_kickable(f, k):
+        return 0.0, 0.0
+    return f.ball.vx, f.ball.vy
 
 
 # --------------------------------------------------------------------------- FieldAnalyzer
@@ -391,6 +408,7 @@ def get_keep_ball_vel(f, k):
     opp_slots = np.empty(f.pl.shape[0], dtype=np.int64)
     n_opp = sorted_from(f, k, p.x, p.y, True, opp_slots)
     kick_rate = self_kick_rate(f, k)
+    wbvx, wbvy = wm_ball_velocity(f, k)
     valid = False
     best_vx = 0.0
     best_vy = 0.0
@@ -407,7 +425,7 @@ def get_keep_ball_vel(f, k):
         my = keep_y - f.ball.y
         move = math.sqrt(mx * mx + my * my)
         ball_speed = move / (1.0 + P.BALL_DECAY)
-        mvx, mvy = calc_max_velocity(atan2_deg(my, mx), kick_rate, f.ball.vx, f.ball.vy)
+        mvx, mvy = calc_max_velocity(atan2_deg(my, mx), kick_rate, wbvx, wbvy)
         if mvx * mvx + mvy * mvy < ball_speed * ball_speed:
             continue
         nn_x = keep_x
@@ -475,16 +493,17 @@ def do_turn_to_forward(f, k):
             break
     face_x = FORWARD_FACE_X
     face_y = p.y * 0.5
-    kickable2 = (P.KICKABLE_AREA - speed_of(p) * P.PLAYER_RAND - speed_of(f.ball) * P.BALL_RAND
+    wbvx, wbvy = wm_ball_velocity(f, k)
+    kickable2 = (P.KICKABLE_AREA - speed_of(p) * P.PLAYER_RAND - math.sqrt(wbvx * wbvx + wbvy * wbvy) * P.BALL_RAND
                  - FORWARD_KICKABLE_BUF) ** 2
-    if ((p.x + p.vx - f.ball.x - f.ball.vx) ** 2 + (p.y + p.vy - f.ball.y - f.ball.vy) ** 2) < kickable2:
+    if ((p.x + p.vx - f.ball.x - wbvx) ** 2 + (p.y + p.vy - f.ball.y - wbvy) ** 2) < kickable2:
         turn_to_point(f, k, face_x, face_y, 1)
         return True
     valid, bvx, bvy = get_keep_ball_vel(f, k)
     if not valid:
         return False
-    ax = bvx - f.ball.vx
-    ay = bvy - f.ball.vy
+    ax = bvx - wbvx
+    ay = bvy - wbvy
     rate = self_kick_rate(f, k)
     accel = math.sqrt(ax * ax + ay * ay)
     kick_power = accel / rate if rate > 0.0 else math.inf

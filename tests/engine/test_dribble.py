@@ -8,7 +8,7 @@ import pytest
 from hfo_sim.engine import params as P
 from hfo_sim.engine import server
 from hfo_sim.engine.chain_action import (INT_NONE, INT_NORMAL_DRIBBLE, INT_TURN_TO, action_chain_graph_calculate,
-                                         can_shoot_from, evaluate_state)
+                                         can_shoot_from, evaluate_state, wm_ball_velocity)
 from hfo_sim.engine.dribble import do_dribble, intention_normal_dribble_execute
 from hfo_sim.engine.dribble_generator import (D_DASH, D_KICK, D_QUEUED, D_SPEED, D_TURN, D_TX, D_TY,
                                               new_dribble_buffer, short_dribble_courses, std_sort_indices)
@@ -347,3 +347,13 @@ def test_turn_to_forward_keeps_a_running_ball_then_turns():
     assert math.hypot(bx - p["x"], by - p["y"]) == pytest.approx(0.735, abs=0.02)
     assert do_dribble(f, 0)
     assert p["cmd"] == CMD_TURN
+
+
+def test_believed_ball_velocity_is_zero_under_opponent_control():
+    # an opponent at the ball and the agent out of reach: librcsc zeroes the ball velocity
+    b, f = scene((20.0, 5.0), (23.0, 5.0), goalie_xy=(23.5, 5.0))
+    b.ball[0]["vx"] = 0.7
+    assert wm_ball_velocity(f, 0) == (0.0, 0.0)
+    b, f = scene((20.0, 5.0), (20.5, 5.0), goalie_xy=(21.0, 5.0))      # the agent can kick too
+    b.ball[0]["vx"] = 0.7
+    assert wm_ball_velocity(f, 0) == (0.7, 0.0)
