@@ -54,7 +54,7 @@ PLAYER = np.dtype([
     ("action", "i1"),           # the high-level action played this cycle (hfo_sim Action), -1 none
     # --- what behaviours keep between cycles -------------------------------------------------
     # agent2d's ShootGenerator keeps its course list between calls; Agent::doSmartKick reads its
-    # first element even when a call found no course (see hfo_sim/engine/offense/shoot.py)
+    # first element even when a call found no course (see hfo_sim/engine/shoot.py)
     ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
     # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
     ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
@@ -67,6 +67,10 @@ PLAYER = np.dtype([
     # record, with the believed velocity) and when; per agent process in HFO, so kept across trials
     ("last_kicker_side", "i1"), ("lk_time", "i4"),
     ("lk_ball_x", "f8"), ("lk_ball_y", "f8"), ("lk_ball_vx", "f8"), ("lk_ball_vy", "f8"),
+    # agent2d's FieldAnalyzer::can_shoot_from keeps its angle threshold in a function-local static set by
+    # the agent's first call (20 or 15 deg, see hfo_sim/engine/chain_action.py); 0 until then; trial
+    # resets keep it (one agent process lives for the whole HFO run)
+    ("csf_angle_thr", "f8"),
 ], align=True)
 
 BALL = np.dtype([
