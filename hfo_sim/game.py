@@ -1,50 +1,35 @@
-"""HFOGame: Half Field Offense trials on a pymunk field (SPEC sections 1-2; docs/architecture.md).
+"""HFOGame: Half Field Offense trials, one field of the engine (docs/architecture.md, docs/calibration.md).
 
-Units: metres, cycles (1 cycle = 100 ms), speeds in m/cycle. The offense
-(1-4 attackers, indices 0..n-1) attacks the goal at x = +52.5 against one
-goalkeeper (a ``scripted_keeper`` object, by default ``Agent2DKeeper``).
+Units: metres, cycles (1 cycle = 100 ms), speeds in m/cycle, angles in degrees. The
+offense (1-4 attackers, indices 0..n-1) attacks the goal at x = +52.5 against a
+goalkeeper: by default HFO's agent2d goalie, compiled (:mod:`hfo_sim.engine.goalie`), or
+any object with the keeper interface of :mod:`scripted_keeper.base`.
 
-A trial (SPEC section 1): the reset distribution of the HFO platform
-(Hausknecht et al., 2016), then cycles of physics (:mod:`hfo_sim.physics`);
-after every cycle the end checks run in the order GOAL, OUT_OF_BOUNDS,
-CAPTURED_BY_DEFENSE, OUT_OF_TIME. Learners decide only when they can kick and
-their ball macro-action has ended (:meth:`HFOGame.deciders`); between
-decisions the attackers play the automatic behaviours of :mod:`hfo_sim.attackers`.
+Everything is the engine's (:mod:`hfo_sim.engine`): the server's physics and noise, HFO's
+referee and reset, the attackers' high-level actions and MOVE. This class is a batch of
+one field plus what a learner needs: who decides, the six features, the reward.
 
-Choices where the reference platform is silent or differs (documented here):
+Decisions, as in HFO (``decisions="cycle"``, the default): every cycle in which an
+attacker can kick the ball (the ball within 1.03 m: librcsc's kickable area less its
+0.055 m buffer) is a decision of that attacker, and its action is played for that one
+cycle; attackers that cannot kick play MOVE. HFO's Python agents take no action in the
+first two cycles of a trial (``hfo_sim.engine.play.STARTUP_NOOP_CYCLES``).
+``decisions="macro"`` commits an attacker to its action for its next kickable cycles
+(SHOOT up to 3, a pass or DRIBBLE up to 2 kicks, ``MACRO_KICKS``) before it decides again:
+one decision per macro-action, HFO's "committed" variant.
 
-- ``untouched_time``: the count restarts in every cycle where an attacker kicks
-  or ends the cycle with the ball within its kickable distance.
-- A trial ends OUT_OF_TIME when ``episode_cycles`` reaches ``frames_per_trial``,
-  so it never runs longer than ``frames_per_trial`` cycles.
-- GOAL: at the end of a cycle the ball centre is beyond x = 52.5 with
-  ``|y| < 7.01`` (inside the goal). The net is 2.44 m deep and a ball moves at
-  most 3.0 m in a cycle, so it cannot enter and bounce back out within one cycle.
-- Catch: a ``Catch`` succeeds when the ball centre is within CATCHABLE_AREA
-  (1.3 m) of the keeper's centre, the keeper's centre is inside its penalty area
-  and no Catch was tried in the previous CATCH_BAN_CYCLES (5) cycles
-  (``scripted_keeper.base``). A caught ball stops; the trial ends CAPTURED_BY_DEFENSE.
-- "Offense on ball": a random attacker starts behind the ball (smaller x) with
-  0.1 m between the surfaces (centres 0.485 m apart), so the bodies do not overlap.
-- Commands are applied in index order, the keeper's last; kicks of several
-  players in one cycle add up (as in the rcssserver), then the ball speed is capped.
-- ``kicks`` holds ``(kicker, action, dvx, dvy)``: the velocity change (m/cycle)
-  each kick of the last cycle gave the ball (action: the attacker's current
-  macro-action, MOVE for raw ``simulate_cycle`` kicks; None for the keeper).
-- After the pymunk sub-steps, speeds are capped again (ball 3.0, players 1.05;
-  a ball squeezed between bodies can leave a contact faster; ``speed_clips``
-  counts it), and a ball left more than 1 cm inside a player is moved out along
-  the centre line to touching (discrete contacts leave some overlap; the
-  rcssserver also moves colliding bodies apart; ``overlap_fixes`` counts it).
-- Noise (``deterministic=False``): per cycle, uniform per axis, of half-width
-  0.05*|v| on the ball velocity, 0.1*|v| on each player's velocity and
-  0.1*|dv| on each kick's velocity change (rcssserver's ball_rand, player_rand,
-  kick_rand), drawn from the game's Generator.
+Noise (``noise=True``, the default, as HFO runs the server): the server's ball, player,
+turn and kick noise, drawn from the field's own stream, which every trial seeds from the
+game's ``numpy.random.Generator``: the same seed plays the same trials. ``noise=False``
+is HFO's ``--deterministic`` (the agents then also reason without noise margins).
 
-Determinism: every draw comes from the game's ``numpy.random.Generator``
-(seeded by ``seed`` and re-seeded by ``reset(seed)``); the keeper receives a
-Generator spawned from it at every reset. The pymunk space is rebuilt at each
-reset so no contact cache survives between trials.
+Across trials, as the server and HFO's agent processes do: body directions carry over
+(a new game starts with the attackers facing +x and the goalie facing -x), and so does
+what the agents remember (e.g. the course SHOOT falls back on far from goal).
+
+Trial length: ``episode_cycles`` is the server's cycles since the trial began, the
+duration HFO logs; a trial that runs out of time lasts ``frames_per_trial + 1`` cycles
+(HFO's test is "more than").
 """
 
 from __future__ import annotations
@@ -53,33 +38,25 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from pymunk._chipmunk import lib as _cp
 
-from hfo_sim import attackers as _att
-from hfo_sim.constants import (
-    BALL_DECAY, BALL_RADIUS, BALL_RAND, BALL_SPEED_MAX, CAPTURE_HOLD_CYCLES, CATCH_BAN_CYCLES,
-    CATCHABLE_AREA, FIELD_X_MIN, GOAL_HALF_WIDTH, KICK_RAND, KICKABLE_DISTANCE,
-    OFFENSE_ON_BALL_GAP, PENALTY_AREA_HALF_WIDTH, PENALTY_AREA_X, PITCH_HALF_LENGTH,
-    PITCH_HALF_WIDTH, PLAYER_DECAY, PLAYER_RADIUS, PLAYER_SPEED_MAX, PLAYER_RAND, RESET_BALL_X, RESET_BALL_Y,
-    RESET_CLAMP_X, RESET_CLAMP_Y, RESET_OFFSETS, RESET_SCALE, REWARD, Action, Status,
-)
+from hfo_sim.constants import REWARD, Action, Status
+from hfo_sim.engine import params as EP
+from hfo_sim.engine import play as _play
+from hfo_sim.engine.rng import seed_stream
+from hfo_sim.engine.server import server_cycle
+from hfo_sim.engine.state import Batch, field_of
+from hfo_sim.engine.trial import reset_field
 from hfo_sim.features import hfo_features
-from hfo_sim.physics import Field, dash_velocity, kick_effectiveness, kick_velocity_change, substeps_for
-from scripted_keeper.base import Kick, KeeperError, KeeperView, Move, check_command, keeper_name
+from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, Turn, check_command, keeper_name
 
-__all__ = ["HFOGame", "KeeperError"]
+__all__ = ["HFOGame", "KeeperError", "MACRO_KICKS"]
 
-_KICK2 = KICKABLE_DISTANCE * KICKABLE_DISTANCE
-_CATCH2 = CATCHABLE_AREA * CATCHABLE_AREA
-_BSPEED2 = BALL_SPEED_MAX * BALL_SPEED_MAX
-_TOUCH = BALL_RADIUS + PLAYER_RADIUS              # ball centre to player centre when touching
-_TOUCH2 = (_TOUCH - 0.01) ** 2                    # deeper than 1 cm counts as overlapping
-_PSPEED2 = PLAYER_SPEED_MAX * PLAYER_SPEED_MAX
-_GX = PITCH_HALF_LENGTH
-_GW = GOAL_HALF_WIDTH
-_HW = PITCH_HALF_WIDTH
-_MOVE = Action.MOVE
+#: decisions="macro": how many kickable cycles an attacker keeps its action (HFO's committed check run).
+MACRO_KICKS = {Action.SHOOT: 3, Action.PASS_NEAR: 2, Action.PASS_FAR: 2, Action.DRIBBLE: 2}
 _ACTIONS = tuple(Action)
+_MOVE = int(Action.MOVE)
+_DECISIONS = ("cycle", "macro")
+MAX_RUN_CYCLES = 10_000          # cycles one step may run without a decision (a trial ends long before)
 
 
 def _check_int(name: str, v, lo: int, hi: int | None = None) -> int:
@@ -93,218 +70,272 @@ def _check_int(name: str, v, lo: int, hi: int | None = None) -> int:
 
 
 def _check_seed(seed):
-    if seed is None:
-        return None
-    return _check_int("seed", seed, 0)
+    return None if seed is None else _check_int("seed", seed, 0)
+
+
+def _is_engine_goalie(keeper) -> bool:
+    return keeper is None or getattr(keeper, "engine_goalie", False) is True
 
 
 class HFOGame:
-    """Half Field Offense: ``offense`` attackers against one keeper (the domain core of docs/architecture.md).
+    """Half Field Offense: ``offense`` attackers against one goalkeeper (the domain core of docs/architecture.md).
 
-    Read-only state mirrors (plain floats/lists, updated every cycle, used by
-    :mod:`hfo_sim.attackers`): ``bx, by, bvx, bvy`` (ball), ``px, py, vx, vy, hx, hy``
-    (players' positions, velocities, unit headings; index n is the keeper) and
-    ``kick_ok`` (ball within kickable distance of player j at the end of the last cycle).
-    Velocities are those of the next cycle's motion (already decayed).
+    Read-only mirrors of the current state (numpy views, index n is the keeper):
+    ``bx, by, bvx, bvy`` (ball), ``px, py, vx, vy, body`` (players), ``kick_ok``
+    (each player can kick the ball: within 1.03 m), ``current_action`` (each attacker's
+    action in the last cycle), ``kicks`` (the kicks of the last cycle:
+    ``(kicker, action, ax, ay)``, kicker -1 for the keeper). ``cycle_hook(game)``, if
+    set, is called after every cycle.
     """
 
     def __init__(self, offense: int = 3, keeper=None, frames_per_trial: int = 200, untouched_time: int = 100,
-                 deterministic: bool = True, offense_on_ball: bool = False, seed: int | None = None):
+                 noise: bool = True, offense_on_ball: bool = False, seed: int | None = None,
+                 decisions: str = "cycle"):
         self.n_agents = _check_int("offense", offense, 1, 4)
         self.n_actions = 4
         self.frames_per_trial = _check_int("frames_per_trial", frames_per_trial, 1)
         self.untouched_time = _check_int("untouched_time", untouched_time, 1)
-        if not isinstance(deterministic, bool):
-            raise TypeError(f"deterministic must be a bool, got {type(deterministic).__name__}")
-        if not isinstance(offense_on_ball, bool):
-            raise TypeError(f"offense_on_ball must be a bool, got {type(offense_on_ball).__name__}")
-        self.deterministic = deterministic
+        for name, v in (("noise", noise), ("offense_on_ball", offense_on_ball)):
+            if not isinstance(v, bool):
+                raise TypeError(f"{name} must be a bool, got {type(v).__name__}")
+        if decisions not in _DECISIONS:
+            raise ValueError(f"decisions must be one of {_DECISIONS}, got {decisions!r}")
+        self.noise = noise
         self.offense_on_ball = offense_on_ball
+        self.decisions = decisions
         self._rng = np.random.default_rng(_check_seed(seed))
+        if not _is_engine_goalie(keeper) and (not callable(getattr(keeper, "act", None))
+                                             or not callable(getattr(keeper, "reset", None))):
+            raise TypeError(f"keeper must have act(view) and reset(rng) methods, got {type(keeper).__name__}")
         if keeper is None:
             from scripted_keeper.agent2d import Agent2DKeeper
             keeper = Agent2DKeeper()
-        if not callable(getattr(keeper, "act", None)) or not callable(getattr(keeper, "reset", None)):
-            raise TypeError(f"keeper must have act(view) and reset(rng) methods, got {type(keeper).__name__}")
         self.keeper = keeper
         self.keeper_name = keeper_name(keeper)
+        self._python_keeper = not _is_engine_goalie(keeper)
         n = self.n_agents
+        kw = dict(frames_per_trial=self.frames_per_trial, untouched_time=self.untouched_time, noise=noise,
+                  offense_on_ball=-1 if offense_on_ball else 0)
+        self._batch = Batch(1, n, 1, **kw)
+        self._mirror = Batch(1, n, 1, **kw)
+        pl = self._batch.players[0]
+        pl["body"][:n] = 0.0                    # a new game: attackers face the goal, the goalie the field
+        pl["body"][n] = 180.0
+        self._pl = pl
+        self._ball = self._batch.ball[0:1]
+        self._game = self._batch.game[0:1]
+        self._f = self._batch.field(0)
+        self._m = self._mirror.field(0)
+        self._fields = self._batch.arrays
+        self._mirrors = self._mirror.arrays
+        self._requested = np.full(n, _MOVE, dtype=np.int64)
+        self._dec_buf = np.empty(n, dtype=np.int64)
+        self._commit = [None] * n                # decisions="macro": (action, kicks left)
         self._view = KeeperView(attackers=np.zeros((n, 2)), attacker_velocities=np.zeros((n, 2)))
         self.cycle_hook = None
-        self.kicks: list = []
-        self.current_action: list = [_MOVE] * n
-        self._kicks_done = [0] * n
-        self._waste = [False] * n
-        self._kicked = [False] * n
-        self._cmds: list = [None] * n
-        self._att_xy = np.zeros((n, 2))
-        self._opp_xy = np.zeros((1, 2))
-        self._obs_stamp = -1
-        self._stamp = 0
-        m = n + 1
-        self.px = [0.0] * m
-        self.py = [0.0] * m
-        self.vx = [0.0] * m
-        self.vy = [0.0] * m
-        self.hx = [1.0] * m
-        self.hy = [0.0] * m
-        self.kick_ok = [False] * m
-        self.bx = self.by = self.bvx = self.bvy = 0.0
-        self.field: Field | None = None
         self.done = True
         self.status = Status.IN_GAME
         self.reward = 0.0
-        self.episode_cycles = 0
-        self.last_substeps = 0
-        self.speed_clips = 0       # cycles in which a collision pushed the ball past 3.0 (then capped)
-        self.overlap_fixes = 0     # times a ball left inside a player was moved out to touching
-        self._untouched = 0
-        self._hold = 0
-        self._last_catch_try = -10 ** 9
-        self._caught = False
+
+    # ------------------------------------------------------------------ mirrors
+    @property
+    def bx(self) -> float:
+        return float(self._ball["x"][0])
+
+    @property
+    def by(self) -> float:
+        return float(self._ball["y"][0])
+
+    @property
+    def bvx(self) -> float:
+        return float(self._ball["vx"][0])
+
+    @property
+    def bvy(self) -> float:
+        return float(self._ball["vy"][0])
+
+    @property
+    def px(self) -> np.ndarray:
+        return self._pl["x"]
+
+    @property
+    def py(self) -> np.ndarray:
+        return self._pl["y"]
+
+    @property
+    def vx(self) -> np.ndarray:
+        return self._pl["vx"]
+
+    @property
+    def vy(self) -> np.ndarray:
+        return self._pl["vy"]
+
+    @property
+    def body(self) -> np.ndarray:
+        return self._pl["body"]
+
+    @property
+    def kick_ok(self) -> np.ndarray:
+        d2 = (self._pl["x"] - self.bx) ** 2 + (self._pl["y"] - self.by) ** 2
+        return d2 <= EP.SELF_KICKABLE_AREA ** 2
+
+    @property
+    def current_action(self) -> list:
+        return [_ACTIONS[a] if 0 <= a < len(_ACTIONS) else Action.MOVE for a in self._pl["action"][:self.n_agents]]
+
+    @property
+    def kicks(self) -> list:
+        out = []
+        pl = self._pl
+        n = self.n_agents
+        for j in np.flatnonzero(pl["kicked"]):
+            act = self.current_action[j] if j < n else None
+            out.append((int(j) if j < n else -1, act, float(pl["kick_ax"][j]), float(pl["kick_ay"][j])))
+        return out
+
+    @property
+    def episode_cycles(self) -> int:
+        return int(self._game["time"][0])
 
     # ------------------------------------------------------------------ setup
-    def _place(self, ball, ball_vel, att, keeper_pos, att_vel, keeper_vel) -> None:
-        n = self.n_agents
-        self.field = Field(n + 1)
-        self.bx, self.by = float(ball[0]), float(ball[1])
-        self.bvx, self.bvy = float(ball_vel[0]), float(ball_vel[1])
-        self.field.ball.position = (self.bx, self.by)
-        for j in range(n + 1):
-            if j < n:
-                x, y = att[j]
-                vx, vy = att_vel[j]
-                self.hx[j], self.hy[j] = 1.0, 0.0           # attackers face the goal
-            else:
-                x, y = keeper_pos
-                vx, vy = keeper_vel
-                self.hx[j], self.hy[j] = -1.0, 0.0          # the keeper faces the field
-            self.px[j], self.py[j] = float(x), float(y)
-            self.vx[j], self.vy[j] = float(vx), float(vy)
-            self.field.bodies[j].position = (self.px[j], self.py[j])
+    def _seed_field(self) -> None:
+        seed_stream(self._batch.game[0]["rng"], int(self._rng.integers(0, 2 ** 63)))
+
+    def _begin(self) -> None:
         self.done = False
         self.status = Status.IN_GAME
         self.reward = 0.0
-        self.episode_cycles = 0
-        self._untouched = 0
-        self._hold = 0
-        self._last_catch_try = -10 ** 9
-        self._caught = False
-        self.kicks.clear()
-        for i in range(n):
-            self.current_action[i] = _MOVE
-            self._kicks_done[i] = 0
-            self._waste[i] = False
-        self._stamp += 1
-        self._update_kickable()
-        try:
-            self.keeper.reset(self._rng.spawn(1)[0])
-        except Exception as e:
-            raise KeeperError(f"keeper {self.keeper_name!r} raised in reset: {type(e).__name__}: {e}") from e
+        self._commit = [None] * self.n_agents
+        self._pl["action"] = -1
+        self._pl["kicked"] = False
+        if self._python_keeper:
+            try:
+                self.keeper.reset(self._rng.spawn(1)[0])
+            except Exception as e:
+                raise KeeperError(f"keeper {self.keeper_name!r} raised in reset: {type(e).__name__}: {e}") from e
 
     def reset(self, seed: int | None = None) -> None:
-        """Start a trial (SPEC section 1 reset distribution) and run MOVE cycles to the first decision or the end.
+        """Start a trial (HFO's reset, :func:`hfo_sim.engine.trial.reset_field`) and play to the first decision.
 
         seed: None continues the game's Generator; an int >= 0 re-seeds it.
         """
         seed = _check_seed(seed)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
-        rng = self._rng
-        n = self.n_agents
-        bx = rng.uniform(*RESET_BALL_X)
-        by = rng.uniform(*RESET_BALL_Y)
-        offs = rng.choice(len(RESET_OFFSETS), size=n, replace=False)
-        u = rng.uniform(0.0, 1.0, size=(n, 2))
-        att = []
-        for i in range(n):
-            ox, oy = RESET_OFFSETS[offs[i]]
-            x = bx + RESET_SCALE * (u[i, 0] + ox)
-            y = by + RESET_SCALE * (u[i, 1] + oy)
-            x = min(max(x, RESET_CLAMP_X[0]), RESET_CLAMP_X[1])
-            y = min(max(y, -RESET_CLAMP_Y), RESET_CLAMP_Y)
-            att.append((x, y))
-        if self.offense_on_ball:
-            k = int(rng.integers(n))
-            att[k] = (bx - (BALL_RADIUS + PLAYER_RADIUS + OFFENSE_ON_BALL_GAP), by)
-        zeros = [(0.0, 0.0)] * n
-        self._place((bx, by), (0.0, 0.0), att, (_GX, 0.0), zeros, (0.0, 0.0))
-        self._run_to_decision()
+        self._seed_field()
+        reset_field(self._f)
+        self._begin()
+        if self._no_decision():
+            self._advance(None)
 
-    def set_scene(self, ball_pos, ball_vel=(0.0, 0.0), attackers_pos=None, keeper_pos=(_GX, 0.0),
-                  attackers_vel=None, keeper_vel=None) -> None:
-        """Place the bodies exactly (for tests); the trial restarts IN_GAME at cycle 0 without any MOVE cycle.
+    def set_scene(self, ball_pos, ball_vel=(0.0, 0.0), attackers_pos=None, keeper_pos=(EP.PITCH_HALF_LENGTH, 0.0),
+                  attackers_vel=None, keeper_vel=None, attackers_body=None, keeper_body=180.0) -> None:
+        """Place the bodies exactly (for tests); the trial restarts IN_GAME at cycle 0 with no cycle played.
 
-        ball_pos, ball_vel: (2,); attackers_pos, attackers_vel: (n, 2); keeper_pos, keeper_vel: (2,).
-        Velocities in m/cycle (the next cycle's motion). The keeper is reset with a spawned Generator.
-        Headings: attackers face +x, the keeper -x. A ball placed inside a player is moved out to touching.
+        Positions (m) on the field or within 5 m around it (|x| <= 57.5, |y| <= 39), not
+        overlapping; speeds at most the server's caps (ball 3.0, players 1.05 m/cycle);
+        body directions in degrees. Velocities are those of the next cycle's motion.
         """
         n = self.n_agents
 
-        def vec(name, v, shape):
+        def vec(name, v, shape, speed_max=None):
             a = np.asarray(v, dtype=np.float64)
             if a.shape != shape or not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} must be finite numbers of shape {shape}, got {v!r}")
+            if speed_max is not None and np.any(np.hypot(a[..., 0], a[..., 1]) > speed_max + 1e-9):
+                raise ValueError(f"{name}: a speed above {speed_max} m/cycle is not allowed, got {v!r}")
+            if speed_max is None and shape[-1] == 2 and (np.any(np.abs(a[..., 0]) > EP.PITCH_HALF_LENGTH + 5.0)
+                                                         or np.any(np.abs(a[..., 1]) > EP.PITCH_HALF_WIDTH + 5.0)):
+                raise ValueError(f"{name} must lie within 5 m of the field (|x| <= 57.5, |y| <= 39), got {v!r}")
             return a
 
         if attackers_pos is None:
             raise ValueError(f"attackers_pos must be given, shape ({n}, 2)")
         b = vec("ball_pos", ball_pos, (2,))
-        bv = vec("ball_vel", ball_vel, (2,))
+        bv = vec("ball_vel", ball_vel, (2,), EP.BALL_SPEED_MAX)
         a = vec("attackers_pos", attackers_pos, (n, 2))
-        av = vec("attackers_vel", np.zeros((n, 2)) if attackers_vel is None else attackers_vel, (n, 2))
+        av = vec("attackers_vel", np.zeros((n, 2)) if attackers_vel is None else attackers_vel, (n, 2),
+                 EP.PLAYER_SPEED_MAX)
         k = vec("keeper_pos", keeper_pos, (2,))
-        kv = vec("keeper_vel", (0.0, 0.0) if keeper_vel is None else keeper_vel, (2,))
-        self._place(b.tolist(), bv.tolist(), a.tolist(), k.tolist(), av.tolist(), kv.tolist())
+        kv = vec("keeper_vel", (0.0, 0.0) if keeper_vel is None else keeper_vel, (2,), EP.PLAYER_SPEED_MAX)
+        ab = vec("attackers_body", np.zeros(n) if attackers_body is None else attackers_body, (n,))
+        kb = float(vec("keeper_body", keeper_body, ()))
+        pos = np.vstack([a, k[None, :]])
+        for i in range(n + 1):
+            for j in range(i + 1, n + 1):
+                if math.dist(pos[i], pos[j]) < 2 * EP.PLAYER_SIZE:
+                    raise ValueError(f"players {i} and {j} overlap (centres {math.dist(pos[i], pos[j]):.3f} m apart, "
+                                     f"at least {2 * EP.PLAYER_SIZE} m allowed)")
+        self._seed_field()
+        reset_field(self._f)                     # clears the trial's state; positions are overwritten below
+        pl = self._pl
+        pl["x"], pl["y"] = pos[:, 0], pos[:, 1]
+        pl["vx"] = np.concatenate([av[:, 0], kv[:1]])
+        pl["vy"] = np.concatenate([av[:, 1], kv[1:]])
+        pl["body"] = np.concatenate([ab, [kb]])
+        ball = self._batch.ball[0]
+        ball["x"], ball["y"], ball["vx"], ball["vy"] = b[0], b[1], bv[0], bv[1]
+        g = self._batch.game[0]
+        g["prev_bx"], g["prev_by"] = b[0], b[1]
+        self._begin()
 
     # --------------------------------------------------------------- queries
     def kickable(self, i: int) -> bool:
-        """Whether attacker i has the ball within its kickable distance (1.085 m, centre to centre)."""
+        """Whether attacker i can kick the ball (within 1.03 m, centre to centre)."""
         if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < self.n_agents:
             raise ValueError(f"attacker index must be an int in [0, {self.n_agents - 1}], got {i!r}")
-        return self.kick_ok[i]
+        return bool(self.kick_ok[i])
+
+    def _engine_deciders(self) -> list[int]:
+        n = _play.deciders(self._f, self._dec_buf)
+        return [int(i) for i in self._dec_buf[:n]]
 
     def deciders(self) -> list[int]:
-        """Attackers that can kick and whose ball macro-action has ended (empty when the trial is over)."""
+        """Attackers whose decision is due this cycle (empty when the trial is over).
+
+        ``decisions="cycle"``: every attacker that can kick. ``"macro"``: those that can
+        kick and are not committed to an earlier action.
+        """
         if self.done:
             return []
-        ko = self.kick_ok
-        ca = self.current_action
-        return [i for i in range(self.n_agents) if ko[i] and ca[i] is _MOVE]
+        dec = self._engine_deciders()
+        if self.decisions == "macro":
+            dec = [i for i in dec if self._commit[i] is None]
+        return dec
+
+    def _no_decision(self) -> bool:
+        return not self.done and not self.deciders()
 
     def observation(self, i: int) -> np.ndarray:
-        """The six HFO features of attacker i (SPEC section 3), float64 in [-1, 1], a fresh array."""
+        """The six HFO features of attacker i (hfo_sim.features), float64 in [-1, 1], a fresh array."""
         kick = self.kickable(i)
-        if self._obs_stamp != self._stamp:
-            a = self._att_xy
-            for j in range(self.n_agents):
-                a[j, 0] = self.px[j]
-                a[j, 1] = self.py[j]
-            self._opp_xy[0, 0] = self.px[-1]
-            self._opp_xy[0, 1] = self.py[-1]
-            self._obs_stamp = self._stamp
-        return hfo_features(i, self._att_xy, kick, self._opp_xy)
+        n = self.n_agents
+        att = np.column_stack([self._pl["x"][:n], self._pl["y"][:n]])
+        opp = np.column_stack([self._pl["x"][n:], self._pl["y"][n:]])
+        return hfo_features(i, att, kick, opp)
 
     def state(self) -> dict:
-        """Copies of the current state: positions (m), velocities (m/cycle), cycle and status."""
+        """Copies of the current state: positions (m), velocities (m/cycle), body directions (deg), cycle, status."""
         n = self.n_agents
+        pl = self._pl
         return {
             "ball_pos": np.array([self.bx, self.by]),
             "ball_vel": np.array([self.bvx, self.bvy]),
-            "attackers_pos": np.array([self.px[:n], self.py[:n]]).T.copy(),
-            "attackers_vel": np.array([self.vx[:n], self.vy[:n]]).T.copy(),
-            "keeper_pos": np.array([self.px[n], self.py[n]]),
-            "keeper_vel": np.array([self.vx[n], self.vy[n]]),
+            "attackers_pos": np.column_stack([pl["x"][:n], pl["y"][:n]]),
+            "attackers_vel": np.column_stack([pl["vx"][:n], pl["vy"][:n]]),
+            "attackers_body": pl["body"][:n].copy(),
+            "keeper_pos": np.array([pl["x"][n], pl["y"][n]]),
+            "keeper_vel": np.array([pl["vx"][n], pl["vy"][n]]),
+            "keeper_body": float(pl["body"][n]),
             "cycle": self.episode_cycles,
             "status": self.status,
         }
 
     # ------------------------------------------------------------------ play
     def step(self, actions: Sequence[int]) -> tuple[float, bool, int]:
-        """Apply ``actions[j]`` (an Action 0..4) to ``deciders()[j]`` and run to the next decision or the end.
+        """Play ``actions[j]`` (an Action 0..4) for ``deciders()[j]``, then cycles up to the next decision or the end.
 
-        Returns (shared reward of this step, done, cycles simulated). MOVE with the
-        ball is one wasted cycle (the attacker stands still).
+        Returns (shared reward of this step, done, cycles simulated).
         """
         if self.done:
             raise ValueError("step() called on a finished trial (or before reset()); call reset() first")
@@ -315,331 +346,127 @@ class HFOGame:
             raise TypeError(f"actions must be a sequence of ints, got {type(actions).__name__}") from None
         if na != len(dec):
             raise ValueError(f"actions must have one entry per decider {dec}, got {na}")
+        chosen = {}
         for j, i in enumerate(dec):
             a = actions[j]
             if isinstance(a, bool) or not isinstance(a, (int, np.integer)) or not 0 <= a <= 4:
                 raise ValueError(f"action of attacker {i} must be an Action in 0..4, got {a!r}")
-            a = _ACTIONS[int(a)]
-            if a is _MOVE:
-                self._waste[i] = True
-            else:
-                self.current_action[i] = a
-                self._kicks_done[i] = 0
+            chosen[i] = int(a)
+            if self.decisions == "macro" and a != _MOVE:
+                self._commit[i] = (int(a), MACRO_KICKS[_ACTIONS[int(a)]])
         c0 = self.episode_cycles
-        self._play_cycle()
-        self._run_to_decision()
+        self._advance(chosen)
         return (self.reward if self.done else 0.0), self.done, self.episode_cycles - c0
 
-    def _run_to_decision(self) -> None:
-        ko = self.kick_ok
-        ca = self.current_action
-        n = self.n_agents
-        while not self.done:
-            for i in range(n):
-                if ko[i] and ca[i] is _MOVE:
-                    return
-            self._play_cycle()
+    def _requested_for(self, chosen) -> np.ndarray:
+        req = self._requested
+        req[:] = _MOVE
+        if chosen:
+            for i, a in chosen.items():
+                req[i] = a
+        if self.decisions == "macro":
+            for i, c in enumerate(self._commit):
+                if c is not None and (not chosen or i not in chosen):
+                    req[i] = c[0]
+        return req
 
-    def _play_cycle(self) -> None:
-        """One cycle with the attackers' automatic behaviour and macro-actions."""
-        cmds = self._cmds
-        _att.plan(self, cmds)
-        kicked = self._cycle(cmds)
-        n = self.n_agents
-        ko = self.kick_ok
-        for i in range(n):
-            self._waste[i] = False
-            a = self.current_action[i]
-            if a is not _MOVE:
-                if kicked[i]:
-                    self._kicks_done[i] += 1
-                if not kicked[i] or not ko[i] or self._kicks_done[i] >= _att.MAX_KICKS[a]:
-                    self.current_action[i] = _MOVE
-                    self._kicks_done[i] = 0
+    def _after_cycle(self) -> None:
+        if self.decisions == "macro":
+            ko = self.kick_ok
+            for i, c in enumerate(self._commit):
+                if c is None:
+                    continue
+                left = c[1] - (1 if self._pl["kicked"][i] else 0)
+                if left <= 0 or not self._pl["kicked"][i] or not ko[i]:
+                    self._commit[i] = None
+                else:
+                    self._commit[i] = (c[0], left)
+        status = int(self._game["status"][0])
+        if status != 0:
+            self.status = Status(status)
+            self.done = True
+            self.reward = REWARD[self.status]
+        if self.cycle_hook is not None:
+            self.cycle_hook(self)
 
-    def simulate_cycle(self, attacker_commands=None) -> None:
-        """Simulate one raw cycle (for tests), bypassing the attackers' behaviours and macro-actions.
+    def _advance(self, chosen) -> None:
+        """Play cycles: the first with the chosen actions, then until a decision is due or the trial ends."""
+        slow = self._python_keeper or self.cycle_hook is not None or self.decisions == "macro"
+        first = True
+        for _ in range(MAX_RUN_CYCLES):
+            req = self._requested_for(chosen if first else None)
+            if slow:
+                self._cycle(req)
+            else:
+                _play.run_to_decision(self._fields, self._mirrors, 0, req, MAX_RUN_CYCLES)
+                self._after_cycle()
+            first = False
+            if self.done or self.deciders():
+                return
+        raise RuntimeError(f"no decision and no end within {MAX_RUN_CYCLES} cycles")
 
-        attacker_commands: None (no attacker acts: they only decay) or a sequence of n
-        entries, each None, ``Move(x, y)`` or ``Kick(x, y, speed)`` from
-        ``scripted_keeper.base`` (same meaning as the keeper's). The keeper acts as usual
-        and the end checks run.
+    def _cycle(self, req) -> None:
+        """One cycle played from Python (a Python keeper, a cycle hook or macro decisions)."""
+        f, m = self._f, self._m
+        if self._python_keeper:
+            _play.play_attackers(f, m, req)
+            self._keeper_cycle()
+            server_cycle(f)
+        else:
+            _play.play_cycle(f, m, req)
+        self._after_cycle()
+
+    def simulate_cycle(self, actions=None) -> None:
+        """Play exactly one cycle (for tests): attacker i plays ``actions[i]`` (an Action) or, if None, its default.
+
+        Attackers that cannot kick play MOVE whatever they are given, as in HFO.
         """
         if self.done:
             raise ValueError("simulate_cycle() called on a finished trial (or before reset()); call reset() or set_scene()")
         n = self.n_agents
-        cmds = [None] * n
-        if attacker_commands is not None:
-            if len(attacker_commands) != n:
-                raise ValueError(f"attacker_commands must have {n} entries, got {len(attacker_commands)}")
-            for i, c in enumerate(attacker_commands):
-                if c is None:
-                    continue
-                if isinstance(c, Move):
-                    cmds[i] = (float(c.x), float(c.y))
-                elif isinstance(c, Kick):
-                    cmds[i] = (float(c.x), float(c.y), float(c.speed))
-                else:
-                    raise TypeError(f"attacker command {i} must be None, Move or Kick, got {type(c).__name__}")
-                if not all(math.isfinite(v) for v in cmds[i]):
-                    raise ValueError(f"attacker command {i} must have finite numbers, got {c!r}")
-                if len(cmds[i]) == 3 and not 0.0 < cmds[i][2] <= BALL_SPEED_MAX:
-                    raise ValueError(f"attacker command {i}: kick speed must be in (0, 3.0], got {cmds[i][2]}")
-        self._cycle(cmds)
+        req = np.full(n, _MOVE, dtype=np.int64)
+        if actions is not None:
+            if len(actions) != n:
+                raise ValueError(f"actions must have {n} entries, got {len(actions)}")
+            for i, a in enumerate(actions):
+                if a is not None:
+                    if isinstance(a, bool) or not isinstance(a, (int, np.integer)) or not 0 <= a <= 4:
+                        raise ValueError(f"action {i} must be an Action in 0..4 or None, got {a!r}")
+                    req[i] = int(a)
+        self._cycle(req)
 
-    # --------------------------------------------------------------- physics
-    def _update_kickable(self) -> None:
-        """Refresh kick_ok. A ball left overlapping a player is first moved out along the centre line
-        to touching, as the rcssserver does (at most 3 passes, for a ball squeezed between players)."""
-        px = self.px
-        py = self.py
-        ko = self.kick_ok
-        m = self.n_agents + 1
-        for _ in range(3):
-            bx = self.bx
-            by = self.by
-            moved = False
-            for j in range(m):
-                dx = bx - px[j]
-                dy = by - py[j]
-                d2 = dx * dx + dy * dy
-                if d2 < _TOUCH2:
-                    d = math.sqrt(d2)
-                    if d > 1e-9:
-                        k = _TOUCH / d
-                        bx = px[j] + dx * k
-                        by = py[j] + dy * k
-                    else:                          # dead centre: out in front of the player
-                        bx = px[j] + _TOUCH * self.hx[j]
-                        by = py[j] + _TOUCH * self.hy[j]
-                    moved = True
-            if not moved:
-                break
-            self.bx = bx
-            self.by = by
-            _cp.cpBodySetPosition(self.field.cp_ball, (bx, by))
-            self.overlap_fixes += 1
-        bx = self.bx
-        by = self.by
-        for j in range(m):
-            dx = px[j] - bx
-            dy = py[j] - by
-            ko[j] = dx * dx + dy * dy <= _KICK2
-
-    def _keeper_command(self):
-        v = self._view
+    # --------------------------------------------------------- Python keepers
+    def _keeper_cycle(self) -> None:
         n = self.n_agents
-        px = self.px
-        py = self.py
+        pl = self._pl
+        v = self._view
         v.cycle = self.episode_cycles
-        v.position[0] = px[n]
-        v.position[1] = py[n]
-        v.velocity[0] = self.vx[n]
-        v.velocity[1] = self.vy[n]
-        v.ball_position[0] = self.bx
-        v.ball_position[1] = self.by
-        v.ball_velocity[0] = self.bvx
-        v.ball_velocity[1] = self.bvy
-        a = v.attackers
-        av = v.attacker_velocities
-        for j in range(n):
-            a[j, 0] = px[j]
-            a[j, 1] = py[j]
-            av[j, 0] = self.vx[j]
-            av[j, 1] = self.vy[j]
-        v.kickable = self.kick_ok[n]
-        v.catchable = self._catch_allowed()
+        v.position[:] = (pl["x"][n], pl["y"][n])
+        v.velocity[:] = (pl["vx"][n], pl["vy"][n])
+        v.body = float(pl["body"][n])
+        v.ball_position[:] = (self.bx, self.by)
+        v.ball_velocity[:] = (self.bvx, self.bvy)
+        v.attackers[:, 0] = pl["x"][:n]
+        v.attackers[:, 1] = pl["y"][:n]
+        v.attacker_velocities[:, 0] = pl["vx"][:n]
+        v.attacker_velocities[:, 1] = pl["vy"][:n]
+        d = math.hypot(self.bx - pl["x"][n], self.by - pl["y"][n])
+        v.kickable = d <= EP.KICKABLE_AREA
+        v.catchable = d <= EP.CATCHABLE_AREA and int(pl["catch_ban"][n]) == 0
         try:
             cmd = self.keeper.act(v)
         except Exception as e:
             raise KeeperError(f"keeper {self.keeper_name!r} raised {type(e).__name__}: {e}") from e
-        return check_command(self.keeper, cmd)
-
-    def _catch_allowed(self) -> bool:
-        n = self.n_agents
-        kx = self.px[n]
-        ky = self.py[n]
-        if self.episode_cycles - self._last_catch_try <= CATCH_BAN_CYCLES:
-            return False
-        if not (PENALTY_AREA_X <= kx <= _GX and -PENALTY_AREA_HALF_WIDTH <= ky <= PENALTY_AREA_HALF_WIDTH):
-            return False
-        dx = self.bx - kx
-        dy = self.by - ky
-        return dx * dx + dy * dy <= _CATCH2
-
-    def _kick(self, j: int, tx: float, ty: float, speed: float) -> tuple[float, float]:
-        eff = kick_effectiveness(self.px[j], self.py[j], self.hx[j], self.hy[j], self.bx, self.by)
-        return kick_velocity_change(eff, self.bvx, self.bvy, self.bx, self.by, tx, ty, speed)
-
-    def _cycle(self, cmds) -> list:
-        """One cycle: commands, pymunk motion, decay, end checks. Returns the per-attacker 'kicked' flags."""
-        n = self.n_agents
-        px = self.px
-        py = self.py
-        vx = self.vx
-        vy = self.vy
-        ko = self.kick_ok
-        kicks = self.kicks
-        kicks.clear()
-        kicked = self._kicked
-        for i in range(n):
-            kicked[i] = False
-        kcmd = self._keeper_command()
-        dbx = 0.0
-        dby = 0.0
-        touched = False
-        noisy = not self.deterministic
-        # attackers
-        for i in range(n):
-            c = cmds[i]
-            if c is None:
-                continue
-            if len(c) == 2:
-                vx[i], vy[i] = dash_velocity(px[i], py[i], vx[i], vy[i], c[0], c[1])
-            elif ko[i]:
-                ax, ay = self._kick(i, c[0], c[1], c[2])
-                if noisy:
-                    ax, ay = self._kick_noise(ax, ay)
-                dbx += ax
-                dby += ay
-                kicked[i] = True
-                touched = True
-                kicks.append((i, self.current_action[i], ax, ay))
-        # keeper
-        cls = type(kcmd)
+        cmd = check_command(self.keeper, cmd)
+        cls = type(cmd)
         if cls is Move:
-            vx[n], vy[n] = dash_velocity(px[n], py[n], vx[n], vy[n], float(kcmd.x), float(kcmd.y))
+            kind, a, b, c = _play.KEEPER_MOVE, float(cmd.x), float(cmd.y), 0.0
         elif cls is Kick:
-            if ko[n]:
-                ax, ay = self._kick(n, float(kcmd.x), float(kcmd.y), float(kcmd.speed))
-                if noisy:
-                    ax, ay = self._kick_noise(ax, ay)
-                dbx += ax
-                dby += ay
-                kicks.append((-1, None, ax, ay))
-        else:  # Catch (check_command allows nothing else)
-            if self._catch_allowed():
-                self._caught = True
-            self._last_catch_try = self.episode_cycles
-        bvx = self.bvx + dbx
-        bvy = self.bvy + dby
-        if self._caught:
-            bvx = bvy = 0.0
-        bs = math.hypot(bvx, bvy)
-        if bs > BALL_SPEED_MAX:
-            k = BALL_SPEED_MAX / bs
-            bvx *= k
-            bvy *= k
-            bs = BALL_SPEED_MAX
-        if noisy:
-            bvx, bvy = self._motion_noise(bvx, bvy, bs)
-        # motion: straight to chipmunk through pymunk's cffi library (no per-call wrapper work)
-        f = self.field
-        cpb = f.cp_bodies
-        setv = _cp.cpBodySetVelocity
-        for j in range(n + 1):
-            if noisy:
-                vx[j], vy[j] = self._motion_noise(vx[j], vy[j], math.hypot(vx[j], vy[j]), PLAYER_RAND)
-            setv(cpb[j], (vx[j], vy[j]))
-        setv(f.cp_ball, (bvx, bvy))
-        nsub = substeps_for(self.bx, self.by, bvx, bvy, px, py, vx, vy)
-        self.last_substeps = nsub
-        step = f.cp_step
-        cps = f.cp_space
-        if nsub == 1:
-            step(cps, 1.0)
-        else:
-            dt = 1.0 / nsub
-            for _ in range(nsub):
-                step(cps, dt)
-        getp = _cp.cpBodyGetPosition
-        getv = _cp.cpBodyGetVelocity
-        hx = self.hx
-        hy = self.hy
-        for j in range(n + 1):
-            b = cpb[j]
-            p = getp(b)
-            x = p.x
-            y = p.y
-            dx = x - px[j]
-            dy = y - py[j]
-            d2 = dx * dx + dy * dy
-            if d2 > 1e-4:
-                d = math.sqrt(d2)
-                hx[j] = dx / d
-                hy[j] = dy / d
-            px[j] = x
-            py[j] = y
-            v = getv(b)
-            u = v.x
-            w = v.y
-            sp = u * u + w * w
-            if sp > _PSPEED2:                  # collisions may not push a player past its top speed
-                k = PLAYER_SPEED_MAX / math.sqrt(sp)
-                u *= k
-                w *= k
-            vx[j] = u * PLAYER_DECAY
-            vy[j] = w * PLAYER_DECAY
-        p = getp(f.cp_ball)
-        self.bx = p.x
-        self.by = p.y
-        v = getv(f.cp_ball)
-        u = v.x
-        w = v.y
-        sp = u * u + w * w
-        if sp > _BSPEED2:                      # nor the ball past 3.0 (a ball squeezed between bodies)
-            self.speed_clips += 1
-            k = BALL_SPEED_MAX / math.sqrt(sp)
-            u *= k
-            w *= k
-        self.bvx = u * BALL_DECAY
-        self.bvy = w * BALL_DECAY
-        self.episode_cycles += 1
-        self._stamp += 1
-        self._update_kickable()
-        if not touched:
-            for i in range(n):
-                if ko[i]:
-                    touched = True
-                    break
-        self._untouched = 0 if touched else self._untouched + 1
-        self._end_checks(touched)
-        if self.cycle_hook is not None:
-            self.cycle_hook(self)
-        return kicked
-
-    def _kick_noise(self, ax: float, ay: float) -> tuple[float, float]:
-        r = KICK_RAND * math.hypot(ax, ay)
-        u = self._rng.uniform(-r, r, size=2) if r > 0.0 else (0.0, 0.0)
-        return ax + float(u[0]), ay + float(u[1])
-
-    def _motion_noise(self, vx: float, vy: float, speed: float, rate: float = BALL_RAND) -> tuple[float, float]:
-        r = rate * speed
-        if r <= 0.0:
-            return vx, vy
-        u = self._rng.uniform(-r, r, size=2)
-        return vx + float(u[0]), vy + float(u[1])
-
-    def _end_checks(self, attacker_has_ball: bool) -> None:
-        bx = self.bx
-        by = self.by
-        n = self.n_agents
-        status = Status.IN_GAME
-        if bx > _GX and -_GW < by < _GW:
-            status = Status.GOAL
-        elif bx < FIELD_X_MIN or bx > _GX or by > _HW or by < -_HW:
-            status = Status.OUT_OF_BOUNDS
-        else:
-            ko = self.kick_ok
-            if ko[n] and not any(ko[:n]):
-                self._hold += 1
-            else:
-                self._hold = 0
-            if self._caught or self._hold >= CAPTURE_HOLD_CYCLES:
-                status = Status.CAPTURED_BY_DEFENSE
-            elif self.episode_cycles >= self.frames_per_trial or self._untouched >= self.untouched_time:
-                status = Status.OUT_OF_TIME
-        if status is not Status.IN_GAME:
-            self.status = status
-            self.done = True
-            self.reward = REWARD[status]
+            kind, a, b, c = _play.KEEPER_KICK, float(cmd.x), float(cmd.y), float(cmd.speed)
+        elif cls is Catch:
+            kind, a, b, c = _play.KEEPER_CATCH, 0.0, 0.0, 0.0
+        elif cls is Dash:
+            kind, a, b, c = _play.KEEPER_DASH, float(cmd.power), float(cmd.direction), 0.0
+        else:  # Turn (check_command allows nothing else)
+            kind, a, b, c = _play.KEEPER_TURN, float(cmd.moment), 0.0, 0.0
+        _play.keeper_command(self._f, self._m, n, kind, a, b, c)

@@ -5,17 +5,24 @@ of every trial with a ``numpy.random.Generator``, and ``act(view) -> command``
 called once per cycle. ``view`` is a :class:`KeeperView` that the simulator
 updates in place every cycle: read it, do not keep references to its arrays.
 
-Commands (one per cycle; coordinates in metres, the offense attacks x = +52.5):
+Commands (one per cycle; coordinates in metres, the offense attacks x = +52.5). The
+keeper has the body of every player (rcssserver's model): it turns or dashes along
+its body direction, one command a cycle. The high-level commands are carried out as
+HFO's own low-level actions are (LARG/HFO ``src/agent.cpp``):
 
-- :class:`Move` ``(x, y)``: run toward the point, accelerating at most 1.0 m/cycle^2
-  up to the player top speed (about 1.0 m/cycle). ``Move`` to its own position stops it.
+- :class:`Move` ``(x, y)``: go to the point (HFO's MOVE_TO: librcsc ``Body_GoToPoint``
+  with 0.25 m tolerance at full power: it turns first when the point is off its body
+  direction, then dashes), and once there turn to face the ball.
 - :class:`Kick` ``(x, y, speed)``: kick the ball toward the point at ``speed``
-  m/cycle (0 < speed <= 3.0); the kick-power model (weaker when the ball is off to
-  the side or far) may give less. Ignored unless the ball is kickable.
-- :class:`Catch` ``()``: catch the ball. Succeeds when the ball is within
-  ``CATCHABLE_AREA`` of the keeper, the keeper is inside its penalty area and no
-  catch was tried in the last ``CATCH_BAN_CYCLES`` cycles; a success ends the
-  trial with ``CAPTURED_BY_DEFENSE``.
+  m/cycle (0 < speed <= 3.0), in up to 3 kicks (HFO's KICK_TO: ``Body_SmartKick``).
+  Ignored unless the ball is kickable.
+- :class:`Catch` ``()``: catch toward the ball (the server's 1.2 x 1.0 m catch area,
+  aimed along its diagonal: the ball within 1.3 m). Any attempt starts a 5-cycle ban;
+  a caught ball ends the trial only if the keeper then holds it within kickable distance.
+- :class:`Dash` ``(power, direction)``: the server's dash, power -100..100, direction
+  relative to the body in degrees (rounded to 45).
+- :class:`Turn` ``(moment)``: turn the body by ``moment`` degrees (as far as one turn at
+  the keeper's speed allows: the server divides by 1 + 5 x speed).
 
 :func:`check_command` validates a command and raises :class:`KeeperError`
 naming the keeper when it is not one of these with finite numbers.
@@ -47,23 +54,35 @@ class Catch:
     pass
 
 
-Command = Move | Kick | Catch
+@dataclass(frozen=True, slots=True)
+class Dash:
+    power: float
+    direction: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Turn:
+    moment: float
+
+
+Command = Move | Kick | Catch | Dash | Turn
 
 
 @dataclass(slots=True)
 class KeeperView:
     """What the keeper observes in one cycle (noise-free, global coordinates).
 
-    position, velocity: the keeper's own (m, m/cycle); ball_position,
+    position, velocity, body: the keeper's own (m, m/cycle, degrees); ball_position,
     ball_velocity: the ball's; attackers: (n, 2) attacker positions and
     attacker_velocities (n, 2); kickable: ball within the keeper's kickable
-    distance (1.085 m); catchable: a Catch this cycle would succeed;
-    cycle: cycles since the trial began.
+    distance (1.085 m); catchable: the ball within catch reach (1.3 m) and no catch
+    ban; cycle: cycles since the trial began.
     """
 
     cycle: int = 0
     position: np.ndarray = field(default_factory=lambda: np.zeros(2))
     velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    body: float = 180.0
     ball_position: np.ndarray = field(default_factory=lambda: np.zeros(2))
     ball_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))
     attackers: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
@@ -81,22 +100,32 @@ def keeper_name(keeper) -> str:
     return str(getattr(keeper, "name", type(keeper).__name__))
 
 
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, (bool, np.bool_))
+
+
 def check_command(keeper, command) -> Command:
     """Return ``command`` if it is a valid keeper command, else raise KeeperError naming the keeper."""
+    name = keeper_name(keeper)
     if isinstance(command, Move):
         values = (command.x, command.y)
     elif isinstance(command, Kick):
         values = (command.x, command.y, command.speed)
-        if isinstance(command.speed, (int, float)) and not (0.0 < command.speed <= 3.0):
-            raise KeeperError(
-                f"keeper {keeper_name(keeper)!r} kicked at speed {command.speed!r}; allowed: 0 < speed <= 3.0")
     elif isinstance(command, Catch):
         return command
+    elif isinstance(command, Dash):
+        values = (command.power, command.direction)
+    elif isinstance(command, Turn):
+        values = (command.moment,)
     else:
-        raise KeeperError(
-            f"keeper {keeper_name(keeper)!r} returned {command!r}; allowed: Move(x, y), Kick(x, y, speed) or Catch()")
+        raise KeeperError(f"keeper {name!r} returned {command!r}; allowed: Move(x, y), Kick(x, y, speed), Catch(), "
+                          "Dash(power, direction) or Turn(moment)")
     for v in values:
-        if not isinstance(v, (int, float, np.floating, np.integer)) or isinstance(v, bool) or not math.isfinite(v):
-            raise KeeperError(
-                f"keeper {keeper_name(keeper)!r} returned {command!r}; coordinates and speed must be finite numbers")
+        if not _is_number(v) or not math.isfinite(v):
+            raise KeeperError(f"keeper {name!r} returned {command!r}; coordinates, speeds, powers and angles must "
+                              "be finite numbers")
+    if isinstance(command, Kick) and not 0.0 < command.speed <= 3.0:
+        raise KeeperError(f"keeper {name!r} kicked at speed {command.speed!r}; allowed: 0 < speed <= 3.0")
+    if isinstance(command, Dash) and not -100.0 <= command.power <= 100.0:
+        raise KeeperError(f"keeper {name!r} dashed with power {command.power!r}; allowed: -100 <= power <= 100")
     return command

@@ -46,10 +46,10 @@ _ALLOWED = "allowed: 'agent2d', 'line', 'static', 'package.module:ClassName' or 
 
 
 def is_keeper(obj) -> bool:
-    """True when ``obj`` has a string ``name`` and callable ``reset`` and ``act``."""
+    """True when ``obj`` has a string ``name``, callable ``reset`` and either ``act`` or ``engine_goalie``."""
     return (isinstance(getattr(obj, "name", None), str)
             and callable(getattr(obj, "reset", None))
-            and callable(getattr(obj, "act", None)))
+            and (callable(getattr(obj, "act", None)) or getattr(obj, "engine_goalie", False) is True))
 
 
 def as_keeper(keeper):

@@ -112,6 +112,8 @@ def _kick(f, k, power, direction):
         accy += nr * math.sin(na)
     b.ax += accx
     b.ay += accy
+    p.kick_ax = accx
+    p.kick_ay = accy
     p.kicked = True
     f.game.kicks += 1
 

@@ -28,6 +28,7 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
+from numba import njit
 
 from hfo_sim.engine import params as P
 
@@ -51,6 +52,7 @@ PLAYER = np.dtype([
     ("col_x", "f8"), ("col_y", "f8"), ("col_n", "i2"),   # scratch of Stadium::collisions
     ("cmd", "i1"), ("cmd_a", "f8"), ("cmd_b", "f8"),
     ("kicked", "b1"),           # a kick command of this player took effect this cycle
+    ("kick_ax", "f8"), ("kick_ay", "f8"),   # the acceleration that kick gave the ball (m/cycle^2)
     ("action", "i1"),           # the high-level action played this cycle (hfo_sim Action), -1 none
     # --- what behaviours keep between cycles -------------------------------------------------
     # agent2d's ShootGenerator keeps its course list between calls; Agent::doSmartKick reads its
@@ -187,3 +189,14 @@ class Batch:
         """The Python view of field b (records are views: writes go to the batch)."""
         return Field(self.players[b], self.ball[b], self.game[b],
                      self.intercept[b], self.intercept_info[b], self.intercept_snap[b])
+
+    @property
+    def arrays(self) -> tuple:
+        """The batch's arrays in :data:`Field` order, for kernels that take a whole batch (:func:`field_of`)."""
+        return (self.players, self.ball, self.game, self.intercept, self.intercept_info, self.intercept_snap)
+
+
+@njit(cache=True)
+def field_of(arrays, b):
+    """Field b of a batch given as :attr:`Batch.arrays` (inside kernels)."""
+    return Field(arrays[0][b], arrays[1][b], arrays[2][b], arrays[3][b], arrays[4][b], arrays[5][b])
