@@ -9,7 +9,8 @@ the goalie, if any, is the first defense slot), one ball and one game record.
   [-180, 180)), stamina, effort, recovery, stamina capacity, identity (side +1/-1,
   uniform number, goalie), the catch ban (cycles), this cycle's collision flags,
   the body command chosen for this cycle (``cmd``, ``cmd_a``, ``cmd_b``: see
-  :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles.
+  :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles
+  (e.g. the goalie's last catch time, ``catch_time``).
 - ``ball[b]`` (:data:`BALL`): position, velocity, pushed acceleration, collision flag.
 - ``game[b]`` (:data:`GAME`): the trial (server time since the trial began, status,
   the referee's memory), the settings (frames per trial, untouched time, noise on or
@@ -34,6 +35,9 @@ CMD_TURN = 2      # cmd_a: moment (deg, -180..180)
 CMD_KICK = 3      # cmd_a: power (0..100), cmd_b: direction relative to the body (deg)
 CMD_CATCH = 4     # cmd_a: direction relative to the body (deg)
 
+#: ``catch_time`` of a player that has not caught in this trial: every catch is allowed
+CATCH_TIME_NEVER = -1000
+
 SIDE_OFFENSE = 1  # rcssserver LEFT
 SIDE_DEFENSE = -1  # rcssserver RIGHT
 
@@ -54,6 +58,9 @@ PLAYER = np.dtype([
     ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
     # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
     ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
+    # librcsc SelfObject::catchTime(): the cycle (game.time) the goalie's world model dates its
+    # last catch to (the cycle after the catch command); CATCH_TIME_NEVER before any catch
+    ("catch_time", "i4"),
 ], align=True)
 
 BALL = np.dtype([
@@ -114,6 +121,7 @@ class Batch:
         pl["effort"] = P.EFFORT_MAX
         pl["recovery"] = 1.0
         pl["capacity"] = P.STAMINA_CAPACITY
+        pl["catch_time"] = CATCH_TIME_NEVER
         g = self.game
         g["n_off"] = n_off
         g["n_def"] = n_def

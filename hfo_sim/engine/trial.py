@@ -8,7 +8,7 @@ from hfo_sim.engine import params as P
 from hfo_sim.engine.referee import IN_GAME
 from hfo_sim.engine.rng import drand, randint
 from hfo_sim.engine.server import recover_all
-from hfo_sim.engine.state import CMD_NONE, SIDE_OFFENSE
+from hfo_sim.engine.state import CATCH_TIME_NEVER, CMD_NONE, SIDE_OFFENSE
 
 
 @njit(cache=True)
@@ -78,6 +78,7 @@ def reset_field(f):
         p.cmd = CMD_NONE
         p.kicked = False
         p.catch_ban = 0
+        p.catch_time = CATCH_TIME_NEVER     # game.time restarts at 0: forget the last trial's catch
         p.int_kind = 0
         recover_all(p)
     g.time = 0
