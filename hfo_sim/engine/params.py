@@ -69,6 +69,10 @@ MAX_POWER = 100.0                 # kick power
 MIN_POWER = 0.0
 MAX_MOMENT = 180.0
 MIN_MOMENT = -180.0
+# the neck and the view (no effect under fullstate, but librcsc's body actions read them)
+MAX_NECK_ANGLE = 90.0
+MIN_NECK_ANGLE = -90.0
+VISIBLE_ANGLE = 90.0              # librcsc ViewWidth::width(NORMAL) without synch_see
 
 # --- stamina (stamina_max, stamina_inc_max, recover_*, effort_*, stamina_capacity) ----------------
 STAMINA_MAX = 8000.0
@@ -82,6 +86,14 @@ EFFORT_INC_THR = 0.6
 EFFORT_INC = 0.01
 STAMINA_CAPACITY = 130600.0
 
+# --- tackle (tackle_dist, tackle_back_dist, tackle_width, tackle_exponent) ------------------------
+# HFO's players never tackle; librcsc's kick and hold actions still judge whether an
+# opponent could (the tackle success probability 1 - (|x|/dist)**6 - (|y|/width)**6)
+TACKLE_DIST = 2.0
+TACKLE_BACK_DIST = 0.0            # [12.0.0] 0.5 -> 0.0: no tackle behind the body
+TACKLE_WIDTH = 1.25
+TACKLE_EXPONENT = 6.0
+
 # --- goalie (catchable_area_l/w, catch_probability, catch_ban_cycle) -----------------------------
 CATCH_AREA_LENGTH = 1.2
 CATCH_AREA_WIDTH = 1.0
@@ -89,6 +101,15 @@ CATCH_PROBABILITY = 1.0
 CATCH_BAN_CYCLE = 5
 # librcsc ServerParam::catchableArea(): the catch rectangle's far corner
 CATCHABLE_AREA = math.sqrt(CATCH_AREA_LENGTH ** 2 + (CATCH_AREA_WIDTH * 0.5) ** 2)   # 1.3
+
+# --- the tackle command (tackle_cycles, tackle_power_rate, max_tackle_power, max_back_tackle_power,
+#     tackle_rand_factor, foul_exponent); the tackle area is above ----------------------------------
+TACKLE_CYCLES = 10                # a tackling player is frozen this long (commands refused)
+TACKLE_POWER_RATE = 0.027
+MAX_TACKLE_POWER = 100.0
+MAX_BACK_TACKLE_POWER = 0.0       # [13.0.0] 50.0 -> 0.0
+TACKLE_RAND_FACTOR = 2.0
+FOUL_EXPONENT = 10.0
 
 # --- HFO (rcssserver referee.cpp HFORef) ----------------------------------------------------------
 TURNOVER_TIME = 2                 # a defender holding the ball this long captures it

@@ -7,7 +7,8 @@ the goalie, if any, is the first defense slot), one ball and one game record.
 - ``players[b, k]`` (:data:`PLAYER`): position (m), velocity (m/cycle), the
   acceleration pushed by this cycle's commands (m/cycle^2), body direction (degrees,
   [-180, 180)), stamina, effort, recovery, stamina capacity, identity (side +1/-1,
-  uniform number, goalie), the catch ban (cycles), this cycle's collision flags,
+  uniform number, goalie), the catch ban (cycles), the tackle freeze (cycles),
+  this cycle's collision flags,
   the body command chosen for this cycle (``cmd``, ``cmd_a``, ``cmd_b``: see
   :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles
   (e.g. the goalie's last catch time, ``catch_time``).
@@ -34,6 +35,7 @@ CMD_DASH = 1      # cmd_a: power (-100..100), cmd_b: direction relative to the b
 CMD_TURN = 2      # cmd_a: moment (deg, -180..180)
 CMD_KICK = 3      # cmd_a: power (0..100), cmd_b: direction relative to the body (deg)
 CMD_CATCH = 4     # cmd_a: direction relative to the body (deg)
+CMD_TACKLE = 5    # cmd_a: direction relative to the body (deg), cmd_b: 1.0 asks for a foul, 0.0 not
 
 #: ``catch_time`` of a player that has not caught in this trial: every catch is allowed
 CATCH_TIME_NEVER = -1000
@@ -47,6 +49,7 @@ PLAYER = np.dtype([
     ("stamina", "f8"), ("effort", "f8"), ("recovery", "f8"), ("capacity", "f8"),
     ("side", "i1"), ("unum", "i1"), ("goalie", "b1"), ("enabled", "b1"),
     ("catch_ban", "i2"),
+    ("tackle_cycles", "i2"),    # rcssserver Player::tackleCycles(): > 0 frozen after a tackle
     ("collided", "b1"), ("collided_ball", "b1"), ("collided_post", "b1"),
     ("col_x", "f8"), ("col_y", "f8"), ("col_n", "i2"),   # scratch of Stadium::collisions
     ("cmd", "i1"), ("cmd_a", "f8"), ("cmd_b", "f8"),

@@ -78,6 +78,7 @@ def reset_field(f):
         p.cmd = CMD_NONE
         p.kicked = False
         p.catch_ban = 0
+        p.tackle_cycles = 0
         p.catch_time = CATCH_TIME_NEVER     # game.time restarts at 0: forget the last trial's catch
         p.int_kind = 0
         recover_all(p)
