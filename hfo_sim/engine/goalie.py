@@ -35,9 +35,10 @@ rcssserver = github.com/mhauskn/rcssserver ``src/``):
 - librcsc player/self_object.cpp SelfObject::updateBallInfo (tackle and foul
   probabilities) and updateKickableState (the foul probability only when an opponent
   can kick now) → :func:`tackle_probability`, :func:`foul_probability`.
-- librcsc player/world_model.cpp check_player_kickable (existKickableTeammate /
-  existKickableOpponent), getPlayerNearestTo → :func:`exist_kickable_teammate`,
-  :func:`exist_kickable_opponent`, :func:`nearest_opponent_dist`.
+- librcsc player/world_model.cpp getPlayerNearestTo, opponentsFromBall().front() →
+  :func:`nearest_opponent_dist`, :func:`nearest_opponent_from_ball` (existKickableTeammate /
+  existKickableOpponent and the ball velocity the world model zeroes when an opponent
+  controls the ball are :mod:`~hfo_sim.engine.intercept`'s).
 - librcsc geom (Line2D, Ray2D, Segment2D::intersection / contains, Rect2D::intersection)
   → the ``_line_*`` / ``_ray_*`` / ``_segment_*`` / ``_pitch_*`` kernels.
 - rcssserver player.cpp Player::tackle (version >= 12 model, PlayOn) → :func:`server_tackle`,
@@ -54,8 +55,11 @@ Choices (where the source depends on what we do not model):
   ``current``), so :func:`goalie_act` stores ``game.time + 1`` in ``catch_time`` when it
   catches; the next catch is tried when ``time > catch_time + catch_ban_cycle``, i.e. 7
   cycles after the last one (the server's own ban is 5).
-- The ``is_tackling`` skips of the world model (check_player_kickable skips a tackling
-  player) read the ``tackle_cycles`` of the players' records.
+- The world model's ball velocity (``wm.ball().vel()``) is the one librcsc decides with:
+  zero when an opponent can kick the ball and the goalie cannot (every prediction of the
+  goalie's behaviours uses it; the server's tackle uses the true one).
+- A tackling opponent (``tackle_cycles`` > 0) is "isTackling" in the tackle generator's
+  reach prediction (+5 steps).
 """
 
 from __future__ import annotations
@@ -73,7 +77,7 @@ from hfo_sim.engine.player_type import (cycles_to_reach_distance, effective_turn
 from hfo_sim.engine.rng import drand
 from hfo_sim.engine.state import CMD_NONE, CMD_TACKLE
 from hfo_sim.engine.world import (ball_angle_from, ball_dist_from, command_catch, command_dash, command_turn,
-                                  is_kickable, is_opponent, is_teammate)
+                                  is_kickable, is_opponent)
 
 # --------------------------------------------------------------------------- constants
 
@@ -277,10 +281,19 @@ def _pitch_ray_intersection(ox, oy, direction):
 
 
 @njit(cache=True)
-def _ball_inertia_point(f, n_step):
-    """BallObject::inertiaPoint(n_step)."""
+def _ball_vel(f, k):
+    """wm.ball().vel() as the goalie's world model holds it at decision time: zero when an opponent
+    can kick the ball and the goalie cannot (WorldModel::updateJustBeforeDecision,
+    BallObject::setOpponentControlEffect; :func:`hfo_sim.engine.intercept.agent_ball_vel`)."""
+    return intercept.agent_ball_vel(f, k)
+
+
+@njit(cache=True)
+def _ball_inertia_point(f, k, n_step):
+    """BallObject::inertiaPoint(n_step) in the goalie's world model."""
     b = f.ball
-    return inertia_n_step_point(b.x, b.y, b.vx, b.vy, n_step, P.BALL_DECAY)
+    bvx, bvy = _ball_vel(f, k)
+    return inertia_n_step_point(b.x, b.y, bvx, bvy, n_step, P.BALL_DECAY)
 
 
 # --------------------------------------------------------------------------- world model
@@ -289,58 +302,6 @@ def _ball_inertia_point(f, n_step):
 def _is_tackling(p):
     """AbstractPlayerObject::isTackling under fullstate: the server's tackle freeze."""
     return p.tackle_cycles > 0
-
-
-@njit(cache=True)
-def exist_kickable_teammate(f, k):
-    """WorldModel::existKickableTeammate (check_player_kickable on teammatesFromBall, no margin).
-
-    Only the teammate nearest the ball that is not tackling is checked: kickable when
-    nearer than its kickable area (1.085 m, strict).
-    """
-    bx = f.ball.x
-    by = f.ball.y
-    best = -1
-    best_d2 = 0.0
-    for j in range(f.pl.shape[0]):
-        if not is_teammate(f, k, j) or _is_tackling(f.pl[j]):
-            continue
-        d2 = (f.pl[j].x - bx) ** 2 + (f.pl[j].y - by) ** 2
-        if best < 0 or d2 < best_d2:
-            best = j
-            best_d2 = d2
-    if best < 0:
-        return False
-    return math.sqrt(best_d2) < P.KICKABLE_AREA
-
-
-@njit(cache=True)
-def exist_kickable_opponent(f, k):
-    """WorldModel::existKickableOpponent (check_player_kickable on opponentsFromBall with error margins).
-
-    The opponent nearest the ball that is not tackling counts as kickable when nearer
-    than 1.085 + min(0.25, 0.02 * ball distance from self) + min(0.25, 0.02 * its
-    distance from self).
-    """
-    bx = f.ball.x
-    by = f.ball.y
-    best = -1
-    best_d2 = 0.0
-    for j in range(f.pl.shape[0]):
-        if not is_opponent(f, k, j) or _is_tackling(f.pl[j]):
-            continue
-        d2 = (f.pl[j].x - bx) ** 2 + (f.pl[j].y - by) ** 2
-        if best < 0 or d2 < best_d2:
-            best = j
-            best_d2 = d2
-    if best < 0:
-        return False
-    ball_error = min(_OPP_KICKABLE_BALL_ERROR_MAX, ball_dist_from(f, k) * _OPP_KICKABLE_BALL_ERROR_RATE)
-    p = f.pl[k]
-    o = f.pl[best]
-    dist_from_self = math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
-    buf = ball_error + min(_OPP_KICKABLE_BALL_ERROR_MAX, dist_from_self * _OPP_KICKABLE_DIST_ERROR_RATE)
-    return math.sqrt(best_d2) < P.KICKABLE_AREA + buf
 
 
 @njit(cache=True)
@@ -460,13 +421,15 @@ def go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, back_power_rate):
         return True
     mnx = p.x + p.vx
     mny = p.y + p.vy
-    bnx = f.ball.x + f.ball.vx
-    bny = f.ball.y + f.ball.vy
+    bvx, bvy = _ball_vel(f, k)
+    bnx = f.ball.x + bvx
+    bny = f.ball.y + bvy
     diff = angle_diff(atan2_deg(ty - mny, tx - mnx), atan2_deg(bny - mny, bnx - mnx))
     if diff < _LOOK_BALL_ANGLE_THR:
         if _go_to_point(f, k, tx, ty, dist_thr, dash_power):
             return True
-        movement.neck_body_to_ball(f, k, _NECK_BODY_ANGLE_BUF)
+        # Bhv_NeckBodyToBall(5.0): Bhv_NeckBodyToPoint(ball next, 5.0), the ball next by k's own velocity
+        movement.neck_body_to_point(f, k, bnx, bny, _NECK_BODY_ANGLE_BUF)
         return False
     target_reverse = atan2_deg(mny - ty, mnx - tx)
     dir_diff_abs = angle_diff(target_reverse, p.body)
@@ -642,6 +605,7 @@ def tackle_best_result(f, k, opp_min):
     best_vx = 0.0
     best_vy = 0.0
     best_score = -ERROR_VALUE
+    bvx, bvy = _ball_vel(f, k)
     for i in range(_TACKLE_ANGLE_DIVS):
         d = normalize_angle(P.MIN_MOMENT + angle_step * i)
         eff_power = (P.MAX_BACK_TACKLE_POWER
@@ -649,8 +613,8 @@ def tackle_best_result(f, k, opp_min):
         eff_power *= tackle_rate
         angle = normalize_angle(p.body + d)
         ax, ay = polar(eff_power, angle)
-        vx = f.ball.vx + ax
-        vy = f.ball.vy + ay
+        vx = bvx + ax
+        vy = bvy + ay
         speed = math.sqrt(vx * vx + vy * vy)
         if speed > P.BALL_SPEED_MAX:
             vx *= P.BALL_SPEED_MAX / speed
@@ -699,11 +663,12 @@ def basic_tackle(f, k, min_prob, self_min, mate_min, opp_min, kick_opp):
         use_foul = True
     if prob < min_prob:
         return False
-    rx, ry = _ball_inertia_point(f, self_min)
+    rx, ry = _ball_inertia_point(f, k, self_min)
     ball_will_be_in_our_goal = False
     if rx < -P.PITCH_HALF_LENGTH:
+        bvx, bvy = _ball_vel(f, k)
         a, bb, c = _line_from_points(-P.PITCH_HALF_LENGTH, 10.0, -P.PITCH_HALF_LENGTH, -10.0)
-        ok, ix, iy = _ray_line_intersection(b.x, b.y, atan2_deg(b.vy, b.vx), a, bb, c)
+        ok, ix, iy = _ray_line_intersection(b.x, b.y, atan2_deg(bvy, bvx), a, bb, c)
         if ok and abs(iy) < P.GOAL_HALF_WIDTH + 1.0:
             ball_will_be_in_our_goal = True
     if not (kick_opp
@@ -804,16 +769,17 @@ def is_ball_shoot_moving(f, k, kick_mate, kick_opp):
         return False
     elif kick_mate:
         return False
-    if abs(b.vx) < 0.1:
+    bvx, bvy = _ball_vel(f, k)
+    if abs(bvx) < 0.1:
         if b.x < -46.0 and abs(b.y) < P.GOAL_HALF_WIDTH + 2.0:
             return True
         return False
-    la, lb, lc = _line_from_dir(b.x, b.y, atan2_deg(b.vy, b.vx))
+    la, lb, lc = _line_from_dir(b.x, b.y, atan2_deg(bvy, bvx))
     intersection_y = _line_get_y(la, lb, lc, -P.PITCH_HALF_LENGTH)
     if abs(lb) > 0.1 and abs(intersection_y) < P.GOAL_HALF_WIDTH + 2.0:
         if b.x < -40.0 and abs(b.y) < 15.0:
-            ex, ey = inertia_final_point(b.x, b.y, b.vx, b.vy, P.BALL_DECAY)
-            if math.sqrt(b.vx * b.vx + b.vy * b.vy) > 0.5 and ex < -P.PITCH_HALF_LENGTH + 2.0:
+            ex, ey = inertia_final_point(b.x, b.y, bvx, bvy, P.BALL_DECAY)
+            if math.sqrt(bvx * bvx + bvy * bvy) > 0.5 and ex < -P.PITCH_HALF_LENGTH + 2.0:
                 return True
     return False
 
@@ -838,8 +804,9 @@ def is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
     """
     b = f.ball
     p = f.pl[k]
-    bnx = b.x + b.vx
-    bny = b.y + b.vy
+    bvx, bvy = _ball_vel(f, k)
+    bnx = b.x + bvx
+    bny = b.y + bvy
     if bnx < -P.PITCH_HALF_LENGTH + 8.0 and abs(bny) < P.GOAL_HALF_WIDTH + 3.0:
         if kick_mate:
             return False
@@ -851,7 +818,7 @@ def is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
             return True
     if is_ball_shoot_moving(f, k, kick_mate, kick_opp) and self_min < opp_min:
         return True
-    ix, iy = _ball_inertia_point(f, self_min)
+    ix, iy = _ball_inertia_point(f, k, self_min)
     pen_thr = ball_dist_from(f, k) * 0.1 + 1.0
     if pen_thr < 1.0:
         pen_thr = 1.0
@@ -919,12 +886,13 @@ def goalie_chase_ball(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp):
         return True
     p = f.pl[k]
     b = f.ball
-    ix, iy = _ball_inertia_point(f, self_min)
+    ix, iy = _ball_inertia_point(f, k, self_min)
     ball_dist = ball_dist_from(f, k)
     pen_thr = ball_dist * 0.1 + 1.0
     if pen_thr < 1.0:
         pen_thr = 1.0
-    la, lb, lc = _line_from_dir(b.x, b.y, atan2_deg(b.vy, b.vx))
+    bvx, bvy = _ball_vel(f, k)
+    la, lb, lc = _line_from_dir(b.x, b.y, atan2_deg(bvy, bvx))
     da, db, dc = _line_from_points(p.x, -10.0, p.x, 10.0)
     if (ix > -P.PITCH_HALF_LENGTH - 1.0 and ix < _OUR_PENALTY_X - pen_thr
             and abs(iy) < P.PENALTY_AREA_HALF_WIDTH - pen_thr):
@@ -982,11 +950,10 @@ def goalie_target_point(f, k, mate_min, opp_min, kick_mate, kick_opp):
 
     Quirk kept: the ball is carried on from the base position with its *current* velocity.
     """
-    b = f.ball
     ball_reach_step = 0
     if not kick_mate and not kick_opp:
         ball_reach_step = min(mate_min, opp_min)
-    bx, by = _ball_inertia_point(f, ball_reach_step)
+    bx, by = _ball_inertia_point(f, k, ball_reach_step)
     if by > P.GOAL_HALF_WIDTH + 3.0:
         angle_to_pole = atan2_deg(P.GOAL_HALF_WIDTH - by, -P.PITCH_HALF_LENGTH - bx)
         if -140.0 < angle_to_pole < -90.0:
@@ -1009,7 +976,8 @@ def goalie_target_point(f, k, mate_min, opp_min, kick_mate, kick_opp):
         ball_pred_cycle = _BALL_PRED_CYCLE
         if opp_min < ball_pred_cycle:
             ball_pred_cycle = opp_min
-        px, py = inertia_n_step_point(bx, by, b.vx, b.vy, ball_pred_cycle, P.BALL_DECAY)
+        bvx, bvy = _ball_vel(f, k)
+        px, py = inertia_n_step_point(bx, by, bvx, bvy, ball_pred_cycle, P.BALL_DECAY)
     if px < base_x + 0.1:
         px = base_x + 0.1
     la, lb, lc = _line_from_points(px, py, base_x, base_y)
@@ -1043,7 +1011,8 @@ def basic_dash_power(f, k, mx, my, opp_min):
     elif b.x > _OUR_PENALTY_X:
         if abs(b.y) > 20.0:
             return my_inc
-        if b.vx > 1.0:
+        bvx, _ = _ball_vel(f, k)
+        if bvx > 1.0:
             return my_inc * 0.5
         if opp_min <= 3:
             return P.MAX_DASH_POWER
@@ -1111,8 +1080,9 @@ def _do_move_for_dangerous_state(f, k, mx, my, opp_min, kick_opp):
     """
     p = f.pl[k]
     b = f.ball
-    bnx = b.x + b.vx
-    bny = b.y + b.vy
+    bvx, bvy = _ball_vel(f, k)
+    bnx = b.x + bvx
+    bny = b.y + bvy
     if (abs(mx - p.x) > 0.5
             and bnx < -P.PITCH_HALF_LENGTH + 11.0
             and abs(bny) < P.GOAL_HALF_WIDTH + 1.0):
@@ -1163,7 +1133,8 @@ def _do_correct_body_dir(f, k, mx, my, consider_opp, kick_opp):
     """
     p = f.pl[k]
     b = f.ball
-    bny = b.y + b.vy
+    _, bvy = _ball_vel(f, k)
+    bny = b.y + bvy
     target_angle = -90.0 if bny < 0.0 else 90.0
     if angle_diff(p.body, target_angle) < 5.0:
         return False
@@ -1280,8 +1251,8 @@ def goalie_act(f, k):
     self_min = intercept.self_reach_cycle(f, k)
     mate_min = intercept.teammate_reach_cycle(f, k)
     opp_min = intercept.opponent_reach_cycle(f, k)
-    kick_mate = exist_kickable_teammate(f, k)
-    kick_opp = exist_kickable_opponent(f, k)
+    kick_mate = intercept.exist_kickable_teammate(f, k)
+    kick_opp = intercept.exist_kickable_opponent(f, k)
     if is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
         goalie_chase_ball(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp)
     else:

@@ -415,7 +415,7 @@ def test_tackles_an_attacker_dribbling_past_it_then_is_frozen():
     s.ball(-43.7, 0.0)                     # 1.3 m ahead: too far to catch, tackle probability 0.925
     s.put(0, -43.2, 0.0, body=180.0)       # the attacker has it
     m = s.view()
-    assert goalie.exist_kickable_opponent(m, g)
+    assert intercept.exist_kickable_opponent(m, g)
     angle, vx, vy, score = goalie.tackle_best_result(m, g, 0)
     p = s.act()
     assert p["cmd"] == CMD_TACKLE
