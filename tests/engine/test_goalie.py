@@ -490,3 +490,19 @@ def test_foul_tackle_outside_the_area():
     s.put(0, -20.0, 10.0)
     m = s.view()
     assert not goalie.basic_tackle(m, g, 0.8, 5, 1000, 10, False)
+
+
+def test_decides_with_a_standing_ball_while_an_attacker_controls_it():
+    # librcsc zeroes the ball's velocity in the world model when an opponent can kick it:
+    # a ball rolling into the danger area (next x -45.5 < -44.5) is then judged where it is
+    s = Scene()
+    g = s.g
+    s.put(g, -50.0, 0.0)
+    s.ball(-43.5, 0.0, -2.0, 0.0)
+    s.put(0, -42.8, 0.0)                                 # 0.7 m from the ball: it has it
+    m = s.view()
+    assert intercept.exist_kickable_opponent(m, g)
+    assert intercept.agent_ball_vel(m, g) == (0.0, 0.0)
+    assert not goalie.is_ball_chase_situation(m, g, 3, 0, False, True)
+    s.put(0, -20.0, 25.0)                                # nobody on it: the rolling ball is a danger
+    assert goalie.is_ball_chase_situation(s.view(), g, 3, 0, False, False)
