@@ -119,8 +119,19 @@ HFO_OFFSETS = ((-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2), (-2, -2), (-
 HFO_OFFSET_SCALE = 0.1 * 2.0 * PITCH_HALF_LENGTH      # .1 * pitch_length = 10.5
 HFO_CLAMP_X = (-0.1, PITCH_HALF_LENGTH)
 HFO_CLAMP_Y = 0.4 * 2.0 * PITCH_HALF_WIDTH            # .4 * pitch_width = 27.2
-HFO_OFFENSE_UNUMS = (7, 8, 9, 10)                     # bin/Trainer.py: sorted(offenseOrder[1:n+1])
-HFO_DEFENSE_UNUMS = (1, 2, 3, 4)                      # the goalie is unum 1, then defenseOrder
+# bin/Trainer.py: offenseOrder = [1] + [11, 7, 8, 9, 10, 6, 3, 2, 4, 5]; n agents take sorted(order[1:n+1])
+HFO_OFFENSE_ORDER = (11, 7, 8, 9, 10, 6, 3, 2, 4, 5)
+HFO_DEFENSE_ORDER = (1, 2, 3, 4, 5, 6, 7, 8, 11, 9, 10)   # the goalie is unum 1; defense takes sorted(order[:n])
+
+
+def offense_unums(n: int) -> tuple:
+    """Uniform numbers of n HFO attackers, in slot order: 1 -> (11,), 3 -> (7, 8, 11)."""
+    return tuple(sorted(HFO_OFFENSE_ORDER[:n]))
+
+
+def defense_unums(n: int) -> tuple:
+    """Uniform numbers of n HFO defenders, in slot order, the goalie (1) first."""
+    return tuple(sorted(HFO_DEFENSE_ORDER[:n]))
 
 # --- librcsc world model ---------------------------------------------------------------------------
 # SelfObject::updateBallInfo: kickable when the ball is within kickable_area - 0.055 (ball seen
@@ -128,8 +139,18 @@ HFO_DEFENSE_UNUMS = (1, 2, 3, 4)                      # the goalie is unum 1, th
 KICKABLE_BUFFER = 0.055
 SELF_KICKABLE_AREA = KICKABLE_AREA - KICKABLE_BUFFER  # 1.03
 
+# --- the agents' own model of the default player type ----------------------------------------------
+# librcsc builds player type 0 from its compiled-in defaults when the agent starts (SelfObject's
+# constructor calls PlayerTypeSet::i(), rcsc/player/self_object.cpp); the server's player_type 0 message
+# later cannot replace it (PlayerTypeSet::insert is std::map::insert, rcsc/common/player_type.cpp). So
+# every HFO agent predicts every player with librcsc's defaults (rcsc/common/server_param.cpp), which
+# differ from the server's in three values:
+AGENT_PLAYER_SPEED_MAX = 1.2      # ServerParam::DEFAULT_PLAYER_SPEED_MAX (the server: 1.05)
+AGENT_EXTRA_STAMINA = 0.0         # DEFAULT_EXTRA_STAMINA (the server: 50)
+AGENT_KICK_RAND = 0.0             # DEFAULT_KICK_RAND (the server: 0.1)
+
 # --- the default player type's derived values (librcsc PlayerType::initAdditionalParams) -----------
-REAL_SPEED_MAX = min(MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX / (1.0 - PLAYER_DECAY), PLAYER_SPEED_MAX)
+REAL_SPEED_MAX = min(MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX / (1.0 - PLAYER_DECAY), AGENT_PLAYER_SPEED_MAX)
 
 
 def _dash_distance_table():
@@ -144,8 +165,8 @@ def _dash_distance_table():
     accel = MAX_DASH_POWER * DASH_POWER_RATE * EFFORT_MAX
     cycles_to_max = -1
     for counter in range(1, 51):
-        if speed + accel > PLAYER_SPEED_MAX:
-            accel = PLAYER_SPEED_MAX - speed
+        if speed + accel > AGENT_PLAYER_SPEED_MAX:
+            accel = AGENT_PLAYER_SPEED_MAX - speed
         speed += accel
         reach += speed
         out.append(reach)

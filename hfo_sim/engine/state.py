@@ -61,6 +61,10 @@ PLAYER = np.dtype([
     ("shoot_mem_x", "f8"), ("shoot_mem_y", "f8"), ("shoot_mem_speed", "f8"),
     # a queued intention (librcsc SoccerIntention), e.g. agent2d's IntentionNormalDribble
     ("int_kind", "i1"), ("int_i", "i4", (4,)), ("int_f", "f8", (8,)),
+    # librcsc WorldModel's line estimates, smoothed with last cycle's value (updateOurDefenseLine,
+    # updateTheirDefenseLine = offsideLineX in PlayOn), and agent2d Strategy::get_normal_dash_power's
+    # static recover mode: per agent process in HFO, so kept across trials (see engine/strategy.py)
+    ("our_defense_line_x", "f8"), ("their_defense_line_x", "f8"), ("recover_mode", "b1"),
     # librcsc SelfObject::catchTime(): the cycle (game.time) the goalie's world model dates its
     # last catch to (the cycle after the catch command); CATCH_TIME_NEVER before any catch
     ("catch_time", "i4"),
@@ -110,14 +114,16 @@ class Batch:
         self.ball = np.zeros(n_fields, dtype=BALL)
         self.game = np.zeros(n_fields, dtype=GAME)
         pl = self.players
+        off = P.offense_unums(n_off)
+        dfn = P.defense_unums(n_def)
         for k in range(n):
             if k < n_off:
                 pl["side"][:, k] = SIDE_OFFENSE
-                pl["unum"][:, k] = P.HFO_OFFENSE_UNUMS[k]
+                pl["unum"][:, k] = off[k]
             else:
                 pl["side"][:, k] = SIDE_DEFENSE
-                pl["unum"][:, k] = P.HFO_DEFENSE_UNUMS[k - n_off]
-                pl["goalie"][:, k] = k == n_off
+                pl["unum"][:, k] = dfn[k - n_off]
+                pl["goalie"][:, k] = dfn[k - n_off] == 1
         pl["enabled"] = True
         pl["action"] = -1
         pl["stamina"] = P.STAMINA_MAX
