@@ -840,20 +840,21 @@ def go_to_catch_point(f, k, tx, ty):
     """Bhv_GoalieChaseBall::doGoToCatchPoint: dash straight at the point (forward or back) or turn to it.
 
     angle_buf = atan(0.9 * catchable_area / distance). Within it ahead: dash with
-    min(stamina + extra_stamina, 100); within it behind: back-dash at min_dash_power (or
-    what stamina allows); otherwise turn the front (|angle| < 90) or the back to it.
+    min(stamina + extra_stamina, 100) (the agent's own type: extra_stamina 0); within it
+    behind: back-dash at min_dash_power (or what stamina allows); otherwise turn the front
+    (|angle| < 90) or the back to it.
     """
     p = f.pl[k]
     rx, ry = rotate(tx - p.x, ty - p.y, -p.body)
     rel_angle = atan2_deg(ry, rx)
     angle_buf = abs(atan2_deg(P.CATCHABLE_AREA * 0.9, math.sqrt(rx * rx + ry * ry)))
     if abs(rel_angle) < angle_buf:
-        command_dash(f, k, min(p.stamina + P.EXTRA_STAMINA, P.MAX_DASH_POWER), 0.0)
+        command_dash(f, k, min(p.stamina + P.AGENT_EXTRA_STAMINA, P.MAX_DASH_POWER), 0.0)
     elif abs(rel_angle) > 180.0 - angle_buf:
         dash_power = P.MIN_DASH_POWER
         required = P.MIN_DASH_POWER * -2.0 if P.MIN_DASH_POWER < 0.0 else P.MIN_DASH_POWER
-        if p.stamina + P.EXTRA_STAMINA < required:
-            dash_power = p.stamina + P.EXTRA_STAMINA
+        if p.stamina + P.AGENT_EXTRA_STAMINA < required:
+            dash_power = p.stamina + P.AGENT_EXTRA_STAMINA
             if P.MIN_DASH_POWER < 0.0:
                 dash_power *= -0.5
                 if dash_power < P.MIN_DASH_POWER:
