@@ -30,15 +30,15 @@ rcssserver = github.com/mhauskn/rcssserver ``src/``):
   client version 14: bin/teams/base/config/player.conf) → :func:`basic_tackle`;
   HFO chain_action/tackle_generator.cpp: TackleGenerator::generate, calculate, evaluate,
   predictOpponentsReachStep, predictOpponentReachStep → :func:`tackle_best_result` and
-  helpers; chain_action/field_analyzer: estimate_min_reach_cycle,
-  predict_player_turn_cycle.
+  helpers (FieldAnalyzer's estimate_min_reach_cycle and predict_player_turn_cycle are
+  :mod:`~hfo_sim.engine.field_analyzer`'s).
 - librcsc player/self_object.cpp SelfObject::updateBallInfo (tackle and foul
   probabilities) and updateKickableState (the foul probability only when an opponent
   can kick now) → :func:`tackle_probability`, :func:`foul_probability`.
 - librcsc player/world_model.cpp getPlayerNearestTo, opponentsFromBall().front() →
   :func:`nearest_opponent_dist`, :func:`nearest_opponent_from_ball` (existKickableTeammate /
   existKickableOpponent and the ball velocity the world model zeroes when an opponent
-  controls the ball are :mod:`~hfo_sim.engine.intercept`'s).
+  controls the ball are :mod:`~hfo_sim.engine.strategy`'s).
 - librcsc geom (Line2D, Ray2D, Segment2D::intersection / contains, Rect2D::intersection)
   → the ``_line_*`` / ``_ray_*`` / ``_segment_*`` / ``_pitch_*`` kernels.
 - rcssserver player.cpp Player::tackle (version >= 12 model, PlayOn) → :func:`server_tackle`,
@@ -69,13 +69,15 @@ import math
 from numba import njit
 
 from hfo_sim.engine import params as P
-from hfo_sim.engine import intercept, kicking, movement
-from hfo_sim.engine.geom import (DEG2RAD, RAD2DEG, angle_diff, atan2_deg, calc_length_geom_series,
+from hfo_sim.engine import field_analyzer, intercept, kicking, movement
+from hfo_sim.engine.geom import (DEG2RAD, angle_diff, atan2_deg, calc_length_geom_series,
                                  inertia_final_point, inertia_n_step_point, normalize_angle, polar, rotate)
-from hfo_sim.engine.player_type import (cycles_to_reach_distance, effective_turn, player_inertia_final_point,
+from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia_final_point,
                                         player_inertia_point, safety_dash_power)
 from hfo_sim.engine.rng import drand
 from hfo_sim.engine.state import CMD_NONE, CMD_TACKLE
+from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, wm_ball_inertia_point,
+                                     wm_ball_velocity)
 from hfo_sim.engine.world import (ball_angle_from, ball_dist_from, command_catch, command_dash, command_turn,
                                   is_kickable, is_opponent)
 
@@ -283,17 +285,14 @@ def _pitch_ray_intersection(ox, oy, direction):
 @njit(cache=True)
 def _ball_vel(f, k):
     """wm.ball().vel() as the goalie's world model holds it at decision time: zero when an opponent
-    can kick the ball and the goalie cannot (WorldModel::updateJustBeforeDecision,
-    BallObject::setOpponentControlEffect; :func:`hfo_sim.engine.intercept.agent_ball_vel`)."""
-    return intercept.agent_ball_vel(f, k)
+    can kick the ball and the goalie cannot (:func:`hfo_sim.engine.strategy.wm_ball_velocity`)."""
+    return wm_ball_velocity(f, k)
 
 
 @njit(cache=True)
 def _ball_inertia_point(f, k, n_step):
     """BallObject::inertiaPoint(n_step) in the goalie's world model."""
-    b = f.ball
-    bvx, bvy = _ball_vel(f, k)
-    return inertia_n_step_point(b.x, b.y, bvx, bvy, n_step, P.BALL_DECAY)
+    return wm_ball_inertia_point(f, k, n_step)
 
 
 # --------------------------------------------------------------------------- world model
@@ -447,41 +446,11 @@ def go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, back_power_rate):
 # --------------------------------------------------------------------------- the tackle
 
 @njit(cache=True)
-def estimate_min_reach_cycle(px, py, speed_max, tx, ty, move_angle):
-    """FieldAnalyzer::estimate_min_reach_cycle: -1 if the player is more than 1 m behind the
-    moving target, else max(1, floor(|lateral offset| / speed_max))."""
-    rx, ry = rotate(px - tx, py - ty, -move_angle)
-    if rx < -1.0:
-        return -1
-    return max(1, int(math.floor(abs(ry) / speed_max)))
-
-
-@njit(cache=True)
-def predict_player_turn_cycle(body, speed, target_dist, target_angle, dist_thr, use_back_dash):
-    """FieldAnalyzer::predict_player_turn_cycle: full turns needed to face the target (default type)."""
-    n_turn = 0
-    a_diff = angle_diff(target_angle, body)
-    if (use_back_dash and target_dist < 5.0 and a_diff > 90.0
-            and P.MIN_DASH_POWER < -P.MAX_DASH_POWER + 1.0):
-        a_diff = abs(a_diff - 180.0)
-    turn_margin = 180.0
-    if dist_thr < target_dist:
-        s = dist_thr / target_dist
-        asin_deg = 90.0 if s >= 1.0 else (-90.0 if s <= -1.0 else math.asin(s) * RAD2DEG)
-        turn_margin = max(15.0, asin_deg)
-    while a_diff > turn_margin:
-        a_diff -= effective_turn(P.MAX_MOMENT, speed)
-        speed *= P.PLAYER_DECAY
-        n_turn += 1
-    return n_turn
-
-
-@njit(cache=True)
 def _predict_opponent_reach_step(o, bx, by, bvx, bvy, move_angle, max_cycle):
     """TackleGenerator::predictOpponentReachStep: the first cycle < max_cycle the opponent
     (record ``o``) can reach the deflected ball, 1000 if none or the ball leaves the pitch first."""
     speed = math.sqrt(o.vx * o.vx + o.vy * o.vy)
-    min_cycle = estimate_min_reach_cycle(o.x, o.y, P.REAL_SPEED_MAX, bx, by, move_angle)
+    min_cycle = field_analyzer.estimate_min_reach_cycle(o.x, o.y, P.REAL_SPEED_MAX, bx, by, move_angle)
     if min_cycle < 0:
         min_cycle = 10
     for cycle in range(min_cycle, max_cycle):
@@ -501,8 +470,8 @@ def _predict_opponent_reach_step(o, bx, by, bvx, bvy, move_angle, max_cycle):
         n_dash = cycles_to_reach_distance(dash_dist)
         if n_dash > cycle:
             continue
-        n_turn = predict_player_turn_cycle(o.body, speed, target_dist, atan2_deg(ball_y - iy, ball_x - ix),
-                                           P.KICKABLE_AREA, True)
+        n_turn = field_analyzer.predict_player_turn_cycle(o.body, speed, target_dist,
+                                                          atan2_deg(ball_y - iy, ball_x - ix), P.KICKABLE_AREA, True)
         n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
         if _is_tackling(o):
             n_step += 5
@@ -696,13 +665,16 @@ def server_tackle(f, k, power_or_angle, foul):
     A success pushes the ball by tackle_power_rate * (max_back + (max - max_back) (1 -
     |dir|/180)) * (1 - 0.5 |ball angle| / 180) along body + dir, plus the tackle noise
     (kick_rand * tackle_rand_factor * (pos_rate + speed_rate), scaled by ``game.noise``).
-    HFO's referee ignores tackles and fouls (FoulRef does nothing in HFO mode).
+    HFO's referee ignores tackles and fouls (FoulRef does nothing in HFO mode). Any tackle
+    command marks the tackler ``kicked`` (librcsc's self().kicked() is true after a tackle
+    command, and the others see its tackle flag: WorldModel::updateLastKicker counts it).
 
     Returns whether the tackle succeeded.
     """
     p = f.pl[k]
     b = f.ball
     p.tackle_cycles = P.TACKLE_CYCLES
+    p.kicked = True
     rx, ry = rotate(b.x - p.x, b.y - p.y, -p.body)
     tackle_dist = P.TACKLE_DIST if rx > 0.0 else P.TACKLE_BACK_DIST
     if abs(tackle_dist) <= 1.0e-5:
@@ -1252,8 +1224,8 @@ def goalie_act(f, k):
     self_min = intercept.self_reach_cycle(f, k)
     mate_min = intercept.teammate_reach_cycle(f, k)
     opp_min = intercept.opponent_reach_cycle(f, k)
-    kick_mate = intercept.exist_kickable_teammate(f, k)
-    kick_opp = intercept.exist_kickable_opponent(f, k)
+    kick_mate = exist_kickable_teammate(f, k)
+    kick_opp = exist_kickable_opponent(f, k)
     if is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
         goalie_chase_ball(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp)
     else:
