@@ -58,8 +58,8 @@ Choices (where the source depends on what we do not model):
 - The world model's ball velocity (``wm.ball().vel()``) is the one librcsc decides with:
   zero when an opponent can kick the ball and the goalie cannot (every prediction of the
   goalie's behaviours uses it; the server's tackle uses the true one).
-- A tackling opponent (``tackle_cycles`` > 0) is "isTackling" in the tackle generator's
-  reach prediction (+5 steps).
+- A tackling opponent (``tackle_cycles`` > 0, see :func:`_is_tackling`) is "isTackling" in
+  the tackle generator's reach prediction (+5 steps).
 """
 
 from __future__ import annotations
@@ -299,7 +299,12 @@ def _ball_inertia_point(f, k, n_step):
 
 @njit(cache=True)
 def _is_tackling(p):
-    """AbstractPlayerObject::isTackling under fullstate: the server's tackle freeze."""
+    """PlayerObject::isTackling, approximated by the server's tackle freeze.
+
+    Choice: librcsc's flag stays on until 8 cycles (tackle_cycles - 2) after the tackle
+    flag was last seen (PlayerObject::isTackling: tackleCount() <= 8), i.e. longer than
+    the freeze; HFO's attackers never tackle, so it never decides anything here.
+    """
     return p.tackle_cycles > 0
 
 
