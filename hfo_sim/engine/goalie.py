@@ -60,6 +60,14 @@ Choices (where the source depends on what we do not model):
   goalie's behaviours uses it; the server's tackle uses the true one).
 - A tackling opponent (``tackle_cycles`` > 0, see :func:`_is_tackling`) is "isTackling" in
   the tackle generator's reach prediction (+5 steps).
+
+In HFO the goalie never gets to clear: the referee ends the trial as soon as the ball is
+within its kickable area (1.085 m, HFORef::analyse) and the agent's kickable distance is
+1.03 m. What decides is the catch (ball within 1.25 m inside the shrunk area), the
+chase/position moves, and the tackle: a ball 1.25-1.53 m ahead (tackle probability >=
+0.8) that cannot be caught (outside the shrunk area, or within the catch wait) with an
+attacker on it, or clearly first to it, makes the goalie tackle (and freezes it for 10
+cycles).
 """
 
 from __future__ import annotations
