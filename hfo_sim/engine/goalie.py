@@ -440,8 +440,7 @@ def go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, back_power_rate):
     if diff < _LOOK_BALL_ANGLE_THR:
         if _go_to_point(f, k, tx, ty, dist_thr, dash_power):
             return True
-        # Bhv_NeckBodyToBall(5.0): Bhv_NeckBodyToPoint(ball next, 5.0), the ball next by k's own velocity
-        movement.neck_body_to_point(f, k, bnx, bny, _NECK_BODY_ANGLE_BUF)
+        movement.neck_body_to_ball(f, k, _NECK_BODY_ANGLE_BUF)      # Bhv_NeckBodyToBall() = (5.0)
         return False
     target_reverse = atan2_deg(mny - ty, mnx - tx)
     dir_diff_abs = angle_diff(target_reverse, p.body)
