@@ -102,6 +102,15 @@ CATCH_BAN_CYCLE = 5
 # librcsc ServerParam::catchableArea(): the catch rectangle's far corner
 CATCHABLE_AREA = math.sqrt(CATCH_AREA_LENGTH ** 2 + (CATCH_AREA_WIDTH * 0.5) ** 2)   # 1.3
 
+# --- the tackle command (tackle_cycles, tackle_power_rate, max_tackle_power, max_back_tackle_power,
+#     tackle_rand_factor, foul_exponent); the tackle area is above ----------------------------------
+TACKLE_CYCLES = 10                # a tackling player is frozen this long (commands refused)
+TACKLE_POWER_RATE = 0.027
+MAX_TACKLE_POWER = 100.0
+MAX_BACK_TACKLE_POWER = 0.0       # [13.0.0] 50.0 -> 0.0
+TACKLE_RAND_FACTOR = 2.0
+FOUL_EXPONENT = 10.0
+
 # --- HFO (rcssserver referee.cpp HFORef) ----------------------------------------------------------
 TURNOVER_TIME = 2                 # a defender holding the ball this long captures it
 HFO_BALL_X = (0.0, 0.2)           # reset: ball x in [min, max] * pitch half length

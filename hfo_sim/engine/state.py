@@ -7,9 +7,11 @@ the goalie, if any, is the first defense slot), one ball and one game record.
 - ``players[b, k]`` (:data:`PLAYER`): position (m), velocity (m/cycle), the
   acceleration pushed by this cycle's commands (m/cycle^2), body direction (degrees,
   [-180, 180)), stamina, effort, recovery, stamina capacity, identity (side +1/-1,
-  uniform number, goalie), the catch ban (cycles), this cycle's collision flags,
+  uniform number, goalie), the catch ban (cycles), the tackle freeze (cycles),
+  this cycle's collision flags,
   the body command chosen for this cycle (``cmd``, ``cmd_a``, ``cmd_b``: see
-  :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles.
+  :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles
+  (e.g. the goalie's last catch time, ``catch_time``).
 - ``ball[b]`` (:data:`BALL`): position, velocity, pushed acceleration, collision flag.
 - ``game[b]`` (:data:`GAME`): the trial (server time since the trial began, status,
   the referee's memory), the settings (frames per trial, untouched time, noise on or
@@ -38,6 +40,10 @@ CMD_DASH = 1      # cmd_a: power (-100..100), cmd_b: direction relative to the b
 CMD_TURN = 2      # cmd_a: moment (deg, -180..180)
 CMD_KICK = 3      # cmd_a: power (0..100), cmd_b: direction relative to the body (deg)
 CMD_CATCH = 4     # cmd_a: direction relative to the body (deg)
+CMD_TACKLE = 5    # cmd_a: direction relative to the body (deg), cmd_b: 1.0 asks for a foul, 0.0 not
+
+#: ``catch_time`` of a player that has not caught in this trial: every catch is allowed
+CATCH_TIME_NEVER = -1000
 
 SIDE_OFFENSE = 1  # rcssserver LEFT
 SIDE_DEFENSE = -1  # rcssserver RIGHT
@@ -48,6 +54,7 @@ PLAYER = np.dtype([
     ("stamina", "f8"), ("effort", "f8"), ("recovery", "f8"), ("capacity", "f8"),
     ("side", "i1"), ("unum", "i1"), ("goalie", "b1"), ("enabled", "b1"),
     ("catch_ban", "i2"),
+    ("tackle_cycles", "i2"),    # rcssserver Player::tackleCycles(): > 0 frozen after a tackle
     ("collided", "b1"), ("collided_ball", "b1"), ("collided_post", "b1"),
     ("col_x", "f8"), ("col_y", "f8"), ("col_n", "i2"),   # scratch of Stadium::collisions
     ("cmd", "i1"), ("cmd_a", "f8"), ("cmd_b", "f8"),
@@ -73,6 +80,9 @@ PLAYER = np.dtype([
     # the agent's first call (20 or 15 deg, see hfo_sim/engine/chain_action.py); 0 until then; trial
     # resets keep it (one agent process lives for the whole HFO run)
     ("csf_angle_thr", "f8"),
+    # librcsc SelfObject::catchTime(): the cycle (game.time) the goalie's world model dates its
+    # last catch to (the cycle after the catch command); CATCH_TIME_NEVER before any catch
+    ("catch_time", "i4"),
 ], align=True)
 
 BALL = np.dtype([
@@ -177,6 +187,7 @@ class Batch:
         pl["effort"] = P.EFFORT_MAX
         pl["recovery"] = 1.0
         pl["capacity"] = P.STAMINA_CAPACITY
+        pl["catch_time"] = CATCH_TIME_NEVER
         g = self.game
         g["n_off"] = n_off
         g["n_def"] = n_def
