@@ -41,9 +41,8 @@ rcssserver = github.com/mhauskn/rcssserver ``src/``):
   controls the ball are :mod:`~hfo_sim.engine.strategy`'s).
 - librcsc geom (Line2D, Ray2D, Segment2D::intersection / contains, Rect2D::intersection)
   → the ``_line_*`` / ``_ray_*`` / ``_segment_*`` / ``_pitch_*`` kernels.
-- rcssserver player.cpp Player::tackle (version >= 12 model, PlayOn) → :func:`server_tackle`,
-  the server side of the tackle command (:data:`~hfo_sim.engine.state.CMD_TACKLE`), which
-  :mod:`hfo_sim.engine.server` does not carry out itself.
+- The server side of the tackle command (:data:`~hfo_sim.engine.state.CMD_TACKLE`),
+  rcssserver Player::tackle, is :mod:`hfo_sim.engine.server`'s.
 
 Fullstate: every object is seen this cycle (posCount = bodyCount = 0, no ghosts), so the
 world model's count checks pass and the ball-search branches never run.
@@ -661,74 +660,6 @@ def basic_tackle(f, k, min_prob, self_min, mate_min, opp_min, kick_opp):
         return False
     angle, _, _, _ = tackle_best_result(f, k, opp_min)
     command_tackle(f, k, normalize_angle(angle - p.body), use_foul)
-    return True
-
-
-@njit(cache=True)
-def server_tackle(f, k, power_or_angle, foul):
-    """rcssserver Player::tackle(power_or_angle, foul) (src/player.cpp), the version >= 12 model, PlayOn.
-
-    Starts the freeze (``tackle_cycles`` = 10: the server then refuses the player's
-    commands until it has counted down, Player::resetCommandFlags). A foul counts only if
-    an opponent of the tackler has the ball within its kickable area; it uses the foul
-    exponent (10) and a successful foul tackle does not freeze. The success draw is
-    Bernoulli(1 - fail), fail = (|x|/2)^e + (|y|/1.25)^e of the ball in the body's frame
-    (0 m behind: always a fault), from the field's stream whatever ``game.noise`` is.
-    A success pushes the ball by tackle_power_rate * (max_back + (max - max_back) (1 -
-    |dir|/180)) * (1 - 0.5 |ball angle| / 180) along body + dir, plus the tackle noise
-    (kick_rand * tackle_rand_factor * (pos_rate + speed_rate), scaled by ``game.noise``).
-    HFO's referee ignores tackles and fouls (FoulRef does nothing in HFO mode). Any tackle
-    command marks the tackler ``kicked`` (librcsc's self().kicked() is true after a tackle
-    command, and the others see its tackle flag: WorldModel::updateLastKicker counts it).
-
-    Returns whether the tackle succeeded.
-    """
-    p = f.pl[k]
-    b = f.ball
-    p.tackle_cycles = P.TACKLE_CYCLES
-    p.kicked = True
-    rx, ry = rotate(b.x - p.x, b.y - p.y, -p.body)
-    tackle_dist = P.TACKLE_DIST if rx > 0.0 else P.TACKLE_BACK_DIST
-    if abs(tackle_dist) <= 1.0e-5:
-        return False                                  # TACKLE_FAULT
-    exponent = P.TACKLE_EXPONENT
-    if foul:
-        foul = False
-        for j in range(f.pl.shape[0]):
-            o = f.pl[j]
-            if (o.enabled and o.side != p.side
-                    and (o.x - b.x) ** 2 + (o.y - b.y) ** 2 <= P.KICKABLE_AREA * P.KICKABLE_AREA):
-                foul = True
-                exponent = P.FOUL_EXPONENT
-                break
-    prob = (abs(rx) / tackle_dist) ** exponent + (abs(ry) / P.TACKLE_WIDTH) ** exponent
-    if prob >= 1.0:
-        return False                                  # failedTackleTaken
-    if not (drand(f.game.rng, 0.0, 1.0) < 1.0 - prob):
-        return False                                  # failedTackleTaken
-    if foul:
-        p.tackle_cycles = 0
-    power_rate = 1.0
-    angle = min(max(power_or_angle, P.MIN_MOMENT), P.MAX_MOMENT) * DEG2RAD
-    eff_power = ((P.MAX_BACK_TACKLE_POWER
-                  + (P.MAX_TACKLE_POWER - P.MAX_BACK_TACKLE_POWER) * (1.0 - abs(angle) / math.pi))
-                 * P.TACKLE_POWER_RATE)
-    ball_th = math.atan2(ry, rx) if (rx != 0.0 or ry != 0.0) else 0.0
-    eff_power *= 1.0 - 0.5 * (abs(ball_th) / math.pi)
-    a = angle + p.body * DEG2RAD
-    accx = eff_power * math.cos(a)
-    accy = eff_power * math.sin(a)
-    if f.game.noise > 0.0:
-        pos_rate = 0.5 + 0.5 * (1.0 - prob)
-        bspeed = math.sqrt(b.vx * b.vx + b.vy * b.vy)
-        speed_rate = 0.5 + 0.5 * (bspeed / (P.BALL_SPEED_MAX * P.BALL_DECAY))
-        max_rand = P.KICK_RAND * f.game.noise * P.TACKLE_RAND_FACTOR * power_rate * (pos_rate + speed_rate)
-        nr = drand(f.game.rng, 0.0, max_rand)
-        na = drand(f.game.rng, -math.pi, math.pi)
-        accx += nr * math.cos(na)
-        accy += nr * math.sin(na)
-    b.ax += accx
-    b.ay += accy
     return True
 
 

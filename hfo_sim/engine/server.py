@@ -4,9 +4,10 @@ Ports of the rcssserver the HFO platform pins (github.com/mhauskn/rcssserver, ``
 
 - the body commands, applied in slot order at the start of the cycle as the server
   parses them (``Player::dash``, ``Player::turn``, ``Player::kick``,
-  ``Player::goalieCatch`` in ``player.cpp``): a turn changes the body direction at
-  once, a dash and a kick push an acceleration, a successful catch moves the goalie
-  next to the ball;
+  ``Player::goalieCatch``, ``Player::tackle`` in ``player.cpp``): a turn changes the
+  body direction at once, a dash, a kick and a tackle push an acceleration, a
+  successful catch moves the goalie next to the ball; a player that tackled is frozen
+  (its commands refused) for the next 9 cycles;
 - the motion (``Stadium::incMovableObjects`` → ``MPObject::_inc`` in ``object.cpp``):
   each object's acceleration is capped (ball 2.7, players 1.0), added to its
   velocity, the speed capped (ball 3.0, players 1.05), **then** the noise is added,
@@ -35,10 +36,10 @@ import math
 from numba import njit
 
 from hfo_sim.engine import params as P
-from hfo_sim.engine.geom import DEG2RAD, EPS, RAD2DEG, normalize_angle
+from hfo_sim.engine.geom import DEG2RAD, EPS, RAD2DEG, normalize_angle, rotate
 from hfo_sim.engine.referee import analyse
 from hfo_sim.engine.rng import drand
-from hfo_sim.engine.state import CMD_CATCH, CMD_DASH, CMD_KICK, CMD_NONE, CMD_TURN
+from hfo_sim.engine.state import CMD_CATCH, CMD_DASH, CMD_KICK, CMD_NONE, CMD_TACKLE, CMD_TURN
 
 _KICKABLE2 = P.KICKABLE_AREA * P.KICKABLE_AREA
 _TWO_PI = 2.0 * math.pi
@@ -154,12 +155,83 @@ def _catch(f, k, direction):
 
 
 @njit(cache=True)
+def _tackle(f, k, power_or_angle, foul):
+    """rcssserver Player::tackle(power_or_angle, foul) (src/player.cpp), the version >= 12 model, PlayOn.
+
+    Starts the freeze (``tackle_cycles`` = 10: the server then refuses the player's
+    commands until it has counted down, Player::resetCommandFlags). A foul counts only if
+    an opponent of the tackler has the ball within its kickable area; it uses the foul
+    exponent (10) and a successful foul tackle does not freeze. The success draw is
+    Bernoulli(1 - fail), fail = (|x|/2)^e + (|y|/1.25)^e of the ball in the body's frame
+    (0 m behind: always a fault), from the field's stream whatever ``game.noise`` is.
+    A success pushes the ball by tackle_power_rate * (max_back + (max - max_back) (1 -
+    |dir|/180)) * (1 - 0.5 |ball angle| / 180) along body + dir, plus the tackle noise
+    (kick_rand * tackle_rand_factor * (pos_rate + speed_rate), scaled by ``game.noise``).
+    HFO's referee ignores tackles and fouls (FoulRef does nothing in HFO mode). Any tackle
+    command marks the tackler ``kicked`` (librcsc's self().kicked() is true after a tackle
+    command, and the others see its tackle flag: WorldModel::updateLastKicker counts it).
+
+    Returns whether the tackle succeeded.
+    """
+    p = f.pl[k]
+    b = f.ball
+    p.tackle_cycles = P.TACKLE_CYCLES
+    p.kicked = True
+    rx, ry = rotate(b.x - p.x, b.y - p.y, -p.body)
+    tackle_dist = P.TACKLE_DIST if rx > 0.0 else P.TACKLE_BACK_DIST
+    if abs(tackle_dist) <= 1.0e-5:
+        return False                                  # TACKLE_FAULT
+    exponent = P.TACKLE_EXPONENT
+    if foul:
+        foul = False
+        for j in range(f.pl.shape[0]):
+            o = f.pl[j]
+            if (o.enabled and o.side != p.side
+                    and (o.x - b.x) ** 2 + (o.y - b.y) ** 2 <= P.KICKABLE_AREA * P.KICKABLE_AREA):
+                foul = True
+                exponent = P.FOUL_EXPONENT
+                break
+    prob = (abs(rx) / tackle_dist) ** exponent + (abs(ry) / P.TACKLE_WIDTH) ** exponent
+    if prob >= 1.0:
+        return False                                  # failedTackleTaken
+    if not (drand(f.game.rng, 0.0, 1.0) < 1.0 - prob):
+        return False                                  # failedTackleTaken
+    if foul:
+        p.tackle_cycles = 0
+    power_rate = 1.0
+    angle = min(max(power_or_angle, P.MIN_MOMENT), P.MAX_MOMENT) * DEG2RAD
+    eff_power = ((P.MAX_BACK_TACKLE_POWER
+                  + (P.MAX_TACKLE_POWER - P.MAX_BACK_TACKLE_POWER) * (1.0 - abs(angle) / math.pi))
+                 * P.TACKLE_POWER_RATE)
+    ball_th = math.atan2(ry, rx) if (rx != 0.0 or ry != 0.0) else 0.0
+    eff_power *= 1.0 - 0.5 * (abs(ball_th) / math.pi)
+    a = angle + p.body * DEG2RAD
+    accx = eff_power * math.cos(a)
+    accy = eff_power * math.sin(a)
+    if f.game.noise > 0.0:
+        pos_rate = 0.5 + 0.5 * (1.0 - prob)
+        bspeed = math.sqrt(b.vx * b.vx + b.vy * b.vy)
+        speed_rate = 0.5 + 0.5 * (bspeed / (P.BALL_SPEED_MAX * P.BALL_DECAY))
+        max_rand = P.KICK_RAND * f.game.noise * P.TACKLE_RAND_FACTOR * power_rate * (pos_rate + speed_rate)
+        nr = drand(f.game.rng, 0.0, max_rand)
+        na = drand(f.game.rng, -math.pi, math.pi)
+        accx += nr * math.cos(na)
+        accy += nr * math.sin(na)
+    b.ax += accx
+    b.ay += accy
+    return True
+
+
+@njit(cache=True)
 def apply_commands(f):
     """Carry out every enabled player's body command for this cycle, in slot order, then clear it."""
     for k in range(f.pl.shape[0]):
         p = f.pl[k]
         p.kicked = False
         if not p.enabled:
+            continue
+        if p.tackle_cycles > 0:                 # frozen after a tackle: the server refuses every command
+            p.cmd = CMD_NONE
             continue
         c = p.cmd
         if c == CMD_DASH:
@@ -170,6 +242,8 @@ def apply_commands(f):
             _kick(f, k, p.cmd_a, p.cmd_b)
         elif c == CMD_CATCH:
             _catch(f, k, p.cmd_a)
+        elif c == CMD_TACKLE:
+            _tackle(f, k, p.cmd_a, p.cmd_b > 0.5)
         p.cmd = CMD_NONE
 
 
@@ -551,3 +625,6 @@ def server_cycle(f):
     f.game.time += 1
     analyse(f)
     update_stamina(f)
+    for k in range(f.pl.shape[0]):              # Player::resetCommandFlags: the tackle freeze counts down
+        if f.pl[k].tackle_cycles > 0:
+            f.pl[k].tackle_cycles -= 1

@@ -21,24 +21,6 @@ from hfo_sim.engine.state import (CATCH_TIME_NEVER, CMD_CATCH, CMD_DASH, CMD_KIC
 FAR = (0.0, 30.0)        # an attacker out of the play (goalie frame; global (0, -30) is in the HFO area)
 
 
-def server_step(f):
-    """server.server_cycle with the tackle carried out as rcssserver does (the server port has none yet):
-    a frozen player's command is refused, a tackle command goes to goalie.server_tackle, and the
-    freeze counts down once per cycle (Player::resetCommandFlags)."""
-    pl = f.pl
-    for k in range(pl.shape[0]):
-        p = pl[k]
-        if p["tackle_cycles"] > 0:
-            p["cmd"] = CMD_NONE
-        elif p["cmd"] == CMD_TACKLE:
-            goalie.server_tackle(f, k, p["cmd_a"], p["cmd_b"] > 0.5)
-            p["cmd"] = CMD_NONE
-    server.server_cycle(f)
-    for k in range(pl.shape[0]):
-        if pl[k]["tackle_cycles"] > 0:
-            pl[k]["tackle_cycles"] -= 1
-
-
 class Scene:
     """A field of ``n_off`` attackers and ``n_def`` defenders (goalie first), placed in the goalie's frame."""
 
@@ -86,7 +68,7 @@ class Scene:
 
     def step(self):
         cmd = self.act()["cmd"]
-        server_step(self.f)
+        server.server_cycle(self.f)
         return cmd
 
     @property
@@ -423,7 +405,7 @@ def test_tackles_an_attacker_dribbling_past_it_then_is_frozen():
     assert p["cmd_b"] == 0.0                                          # inside our penalty area: no foul
     # the server's tackle gives the ball exactly the velocity the generator predicted
     f = s.f
-    ok = goalie.server_tackle(f, g, p["cmd_a"], False)
+    ok = server._tackle(f, g, p["cmd_a"], False)
     assert ok
     b = s.B.ball[0]
     assert (-(b["vx"] + b["ax"]), -(b["vy"] + b["ay"])) == pytest.approx((vx, vy))
@@ -431,10 +413,9 @@ def test_tackles_an_attacker_dribbling_past_it_then_is_frozen():
     # frozen: 9 more cycles without a command, then it acts again
     p["cmd"] = CMD_NONE
     server.server_cycle(f)
-    p["tackle_cycles"] -= 1
     for _ in range(P.TACKLE_CYCLES - 1):
         assert s.act()["cmd"] == CMD_NONE
-        server_step(f)
+        server.server_cycle(f)
         if s.status != IN_GAME:
             break
     if s.status == IN_GAME:
@@ -449,30 +430,30 @@ def test_server_tackle_success_rate_foul_and_push():
         s = Scene(seed=seed)
         s.put(s.g, -45.0, 0.0, body=0.0)
         s.ball(-45.0 + 2.0 * 0.5 ** (1.0 / 6.0), 0.0)
-        wins += goalie.server_tackle(s.f, s.g, 0.0, False)
+        wins += server._tackle(s.f, s.g, 0.0, False)
     assert abs(wins / n - 0.5) < 0.08
     # a successful push straight ahead: 100 * 0.027 along the body (the ball dead ahead)
     s = Scene(seed=1)
     s.put(s.g, -45.0, 0.0, body=0.0)
     s.ball(-44.5, 0.0)
-    assert goalie.server_tackle(s.f, s.g, 0.0, False)
+    assert server._tackle(s.f, s.g, 0.0, False)
     b = s.B.ball[0]
     assert (-b["ax"], -b["ay"]) == pytest.approx((100.0 * 0.027, 0.0))
     # 90 degrees off the body: half the power
     s = Scene(seed=1)
     s.put(s.g, -45.0, 0.0, body=0.0)
     s.ball(-44.5, 0.0)
-    goalie.server_tackle(s.f, s.g, 90.0, False)
+    server._tackle(s.f, s.g, 90.0, False)
     assert (-s.B.ball[0]["ax"], -s.B.ball[0]["ay"]) == pytest.approx((0.0, 50.0 * 0.027), abs=1e-12)
     # a foul needs an opponent on the ball; a successful foul tackle does not freeze
     s = Scene(seed=1)
     s.put(s.g, -30.0, 0.0, body=0.0)
     s.ball(-29.5, 0.0)
     s.put(0, -29.0, 0.0)
-    assert goalie.server_tackle(s.f, s.g, 0.0, True)
+    assert server._tackle(s.f, s.g, 0.0, True)
     assert s.B.players[0, s.g]["tackle_cycles"] == 0
     s.put(0, -20.0, 0.0)
-    assert goalie.server_tackle(s.f, s.g, 0.0, True)
+    assert server._tackle(s.f, s.g, 0.0, True)
     assert s.B.players[0, s.g]["tackle_cycles"] == P.TACKLE_CYCLES
 
 
