@@ -44,7 +44,7 @@ from hfo_sim.engine import params as EP
 from hfo_sim.engine import play as _play
 from hfo_sim.engine.rng import seed_stream
 from hfo_sim.engine.server import server_cycle
-from hfo_sim.engine.state import Batch, field_of
+from hfo_sim.engine.state import Batch
 from hfo_sim.engine.trial import reset_field
 from hfo_sim.features import hfo_features
 from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, Turn, check_command, keeper_name

@@ -25,13 +25,14 @@ Units: metres, cycles, degrees, dash power 0..100.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from hfo_sim.engine.goalie import basic_tackle
 from hfo_sim.engine.intercept import (NO_FACE, body_intercept, opponent_reach_cycle, self_reach_cycle,
                                       teammate_reach_cycle)
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
-from hfo_sim.engine.shoot import new_course_buffer, shoot_courses
+from hfo_sim.engine.shoot import MAX_COURSES, N_COURSE_FIELDS, shoot_courses
 from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, get_normal_dash_power,
                                      strategy_home_position)
 from hfo_sim.engine.world import ball_dist_from
@@ -49,7 +50,7 @@ def _offensive_intercept_neck(f, k, self_min):
     if exist_kickable_opponent(f, k):
         return                                  # Neck_TurnToBallAndPlayer instead
     if self_min <= 1:
-        shoot_courses(f, k, True, new_course_buffer())
+        shoot_courses(f, k, True, np.empty((MAX_COURSES, N_COURSE_FIELDS)))
 
 
 @njit(cache=True)

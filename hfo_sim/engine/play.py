@@ -41,7 +41,7 @@ from hfo_sim.engine.movement import go_to_point, turn_to_ball
 from hfo_sim.engine.passing import do_pass_to
 from hfo_sim.engine.server import server_cycle
 from hfo_sim.engine.shoot import do_smart_kick
-from hfo_sim.engine.state import SIDE_OFFENSE, field_of
+from hfo_sim.engine.state import SIDE_OFFENSE, Field
 from hfo_sim.engine.strategy import update_lines
 from hfo_sim.engine.world import command_catch, command_dash, command_turn, is_kickable
 
@@ -161,8 +161,8 @@ def run_to_decision(fields, mirrors, b, requested, max_cycles):
 
     Returns the number of cycles played (at most ``max_cycles``).
     """
-    f = field_of(fields, b)
-    m = field_of(mirrors, b)
+    f = Field(fields[0][b], fields[1][b], fields[2][b], fields[3][b], fields[4][b], fields[5][b])
+    m = Field(mirrors[0][b], mirrors[1][b], mirrors[2][b], mirrors[3][b], mirrors[4][b], mirrors[5][b])
     out = np.empty(f.game.n_off, dtype=np.int64)
     moves = np.full(f.game.n_off, MOVE, dtype=np.int64)
     play_cycle(f, m, requested)

@@ -30,7 +30,6 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 
@@ -203,11 +202,7 @@ class Batch:
 
     @property
     def arrays(self) -> tuple:
-        """The batch's arrays in :data:`Field` order, for kernels that take a whole batch (:func:`field_of`)."""
+        """The batch's arrays in :data:`Field` order, for kernels that take a whole batch: inside one,
+        ``Field(arrays[0][b], arrays[1][b], ...)`` is field b."""
         return (self.players, self.ball, self.game, self.intercept, self.intercept_info, self.intercept_snap)
 
-
-@njit(cache=True)
-def field_of(arrays, b):
-    """Field b of a batch given as :attr:`Batch.arrays` (inside kernels)."""
-    return Field(arrays[0][b], arrays[1][b], arrays[2][b], arrays[3][b], arrays[4][b], arrays[5][b])
