@@ -23,9 +23,14 @@ turn and kick noise, drawn from the field's own stream, which every trial seeds 
 game's ``numpy.random.Generator``: the same seed plays the same trials. ``noise=False``
 is HFO's ``--deterministic`` (the agents then also reason without noise margins).
 
-Across trials, as the server and HFO's agent processes do: body directions carry over
-(a new game starts with the attackers facing +x and the goalie facing -x), and so does
-what the agents remember (e.g. the course SHOOT falls back on far from goal).
+Across trials, as the server and HFO's agent processes do, ``reset()`` carries over the
+players' body directions and what the agents remember (e.g. the course SHOOT falls back
+on far from goal, :mod:`hfo_sim.engine.shoot`). ``reset(seed)`` with a seed instead
+restarts from the game's warm start (:meth:`HFOGame.warm_start`), so the same seed always
+plays the same trial: the attackers face the goal, the goalie faces the field (the most
+common directions at the start of an HFO trial), and each attacker's fallback shot is the
+one HFO's agents hold after their first shots: the first course of agent2d's
+ShootGenerator from afar, to (52.5, -5.51) at 3.0 m/cycle.
 
 Trial length: ``episode_cycles`` is the server's cycles since the trial began, the
 duration HFO logs; a trial that runs out of time lasts ``frames_per_trial + 1`` cycles
@@ -118,10 +123,9 @@ class HFOGame:
                   offense_on_ball=-1 if offense_on_ball else 0)
         self._batch = Batch(1, n, 1, **kw)
         self._mirror = Batch(1, n, 1, **kw)
-        pl = self._batch.players[0]
-        pl["body"][:n] = 0.0                    # a new game: attackers face the goal, the goalie the field
-        pl["body"][n] = 180.0
-        self._pl = pl
+        self._pl = self._batch.players[0]
+        self._fresh = self._pl.copy()
+        self.warm_start()
         self._ball = self._batch.ball[0:1]
         self._game = self._batch.game[0:1]
         self._f = self._batch.field(0)
@@ -198,6 +202,22 @@ class HFOGame:
         return int(self._game["time"][0])
 
     # ------------------------------------------------------------------ setup
+    #: warm start: the fallback shot of agent2d's ShootGenerator an HFO attacker holds after its first shots
+    #: (course 0 of a generation from beyond 21.4 m: the left target, posts inset 1.5 m, at full speed)
+    WARM_SHOT = (EP.PITCH_HALF_LENGTH, -EP.GOAL_HALF_WIDTH + 1.5, EP.BALL_SPEED_MAX)
+    #: warm start: agent2d's FieldAnalyzer::can_shoot_from angle threshold once set by the agent's own first call
+    WARM_CAN_SHOOT_ANGLE = 20.0
+
+    def warm_start(self) -> None:
+        """Forget what carries over between trials: a running platform's usual state (see the module docstring)."""
+        n = self.n_agents
+        pl = self._pl
+        pl[:] = self._fresh
+        pl["body"][:n] = 0.0
+        pl["body"][n] = 180.0
+        pl["shoot_mem_x"][:n], pl["shoot_mem_y"][:n], pl["shoot_mem_speed"][:n] = self.WARM_SHOT
+        pl["csf_angle_thr"][:n] = self.WARM_CAN_SHOOT_ANGLE
+
     def _seed_field(self) -> None:
         seed_stream(self._batch.game[0]["rng"], int(self._rng.integers(0, 2 ** 63)))
 
@@ -217,11 +237,13 @@ class HFOGame:
     def reset(self, seed: int | None = None) -> None:
         """Start a trial (HFO's reset, :func:`hfo_sim.engine.trial.reset_field`) and play to the first decision.
 
-        seed: None continues the game's Generator; an int >= 0 re-seeds it.
+        seed: None continues the game's Generator and carries over the body directions and the
+        agents' memory; an int >= 0 re-seeds it and restarts from :meth:`warm_start`.
         """
         seed = _check_seed(seed)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
+            self.warm_start()
         self._seed_field()
         reset_field(self._f)
         self._begin()
@@ -238,25 +260,25 @@ class HFOGame:
         """
         n = self.n_agents
 
-        def vec(name, v, shape, speed_max=None):
+        def vec(name, v, shape, speed_max=None, position=False):
             a = np.asarray(v, dtype=np.float64)
             if a.shape != shape or not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} must be finite numbers of shape {shape}, got {v!r}")
             if speed_max is not None and np.any(np.hypot(a[..., 0], a[..., 1]) > speed_max + 1e-9):
                 raise ValueError(f"{name}: a speed above {speed_max} m/cycle is not allowed, got {v!r}")
-            if speed_max is None and shape[-1] == 2 and (np.any(np.abs(a[..., 0]) > EP.PITCH_HALF_LENGTH + 5.0)
-                                                         or np.any(np.abs(a[..., 1]) > EP.PITCH_HALF_WIDTH + 5.0)):
+            if position and (np.any(np.abs(a[..., 0]) > EP.PITCH_HALF_LENGTH + 5.0)
+                             or np.any(np.abs(a[..., 1]) > EP.PITCH_HALF_WIDTH + 5.0)):
                 raise ValueError(f"{name} must lie within 5 m of the field (|x| <= 57.5, |y| <= 39), got {v!r}")
             return a
 
         if attackers_pos is None:
             raise ValueError(f"attackers_pos must be given, shape ({n}, 2)")
-        b = vec("ball_pos", ball_pos, (2,))
+        b = vec("ball_pos", ball_pos, (2,), position=True)
         bv = vec("ball_vel", ball_vel, (2,), EP.BALL_SPEED_MAX)
-        a = vec("attackers_pos", attackers_pos, (n, 2))
+        a = vec("attackers_pos", attackers_pos, (n, 2), position=True)
         av = vec("attackers_vel", np.zeros((n, 2)) if attackers_vel is None else attackers_vel, (n, 2),
                  EP.PLAYER_SPEED_MAX)
-        k = vec("keeper_pos", keeper_pos, (2,))
+        k = vec("keeper_pos", keeper_pos, (2,), position=True)
         kv = vec("keeper_vel", (0.0, 0.0) if keeper_vel is None else keeper_vel, (2,), EP.PLAYER_SPEED_MAX)
         ab = vec("attackers_body", np.zeros(n) if attackers_body is None else attackers_body, (n,))
         kb = float(vec("keeper_body", keeper_body, ()))
@@ -266,6 +288,7 @@ class HFOGame:
                 if math.dist(pos[i], pos[j]) < 2 * EP.PLAYER_SIZE:
                     raise ValueError(f"players {i} and {j} overlap (centres {math.dist(pos[i], pos[j]):.3f} m apart, "
                                      f"at least {2 * EP.PLAYER_SIZE} m allowed)")
+        self.warm_start()
         self._seed_field()
         reset_field(self._f)                     # clears the trial's state; positions are overwritten below
         pl = self._pl

@@ -166,7 +166,7 @@ def _summary(label, name, offense, n_att, statuses, cycles, elapsed, setup) -> d
 
 
 def evaluate_keeper(keeper, offense, episodes: int, seed: int, attackers: int | None = None,
-                    frames_per_trial: int = 200, untouched_time: int = 100, deterministic: bool = True,
+                    frames_per_trial: int = 200, untouched_time: int = 100, noise: bool = True,
                     recorder=None) -> dict:
     """Play ``episodes`` seeded trials of ``keeper`` against ``offense``; return counts, rates and CIs.
 
@@ -179,7 +179,7 @@ def evaluate_keeper(keeper, offense, episodes: int, seed: int, attackers: int | 
 
     Returns a dict: ``keeper`` (label: the spec, or the object's name), ``keeper_name``,
     ``offense``, ``attackers``, ``episodes``, ``seed``, ``frames_per_trial``,
-    ``untouched_time``, ``deterministic``; ``counts``, ``rates``, ``ci95`` (low, high)
+    ``untouched_time``, ``noise``; ``counts``, ``rates``, ``ci95`` (low, high)
     keyed by outcome name (:data:`OUTCOMES`); ``mean_cycles_to_goal``, ``mean_cycles``;
     ``statuses`` (int8 Status per trial) and ``cycles`` (int32 per trial); ``total_cycles``,
     ``elapsed_s`` and ``cycles_per_s`` (wall-clock; the only entries that vary between runs).
@@ -189,7 +189,7 @@ def evaluate_keeper(keeper, offense, episodes: int, seed: int, attackers: int | 
     seed = _check_int("seed", seed, 0)
     off = _resolve_offense(offense, attackers)
     k, label = _resolve_keeper(keeper)
-    return _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, deterministic, recorder)
+    return _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, noise, recorder)
 
 
 def _resolve_offense(offense, attackers):
@@ -201,11 +201,11 @@ def _resolve_offense(offense, attackers):
     return make_offense(offense, attackers)
 
 
-def _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, deterministic, recorder) -> dict:
+def _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, noise, recorder) -> dict:
     from hfo_sim.game import HFOGame
 
     game = HFOGame(offense=off.n_attackers, keeper=k, frames_per_trial=frames_per_trial,
-                   untouched_time=untouched_time, deterministic=deterministic)
+                   untouched_time=untouched_time, noise=noise)
     statuses = np.zeros(episodes, dtype=np.int8)
     cycles = np.zeros(episodes, dtype=np.int32)
     name = game.keeper_name
@@ -232,7 +232,7 @@ def _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, determ
         cycles[i] = game.episode_cycles
     elapsed = time.perf_counter() - t0
     setup = {"seed": seed, "frames_per_trial": frames_per_trial, "untouched_time": untouched_time,
-             "deterministic": deterministic}
+             "noise": noise}
     return _summary(label, name, off, off.n_attackers, statuses, cycles, elapsed, setup)
 
 
@@ -260,7 +260,7 @@ def compare_keepers(keepers, offense, episodes: int, seed: int, attackers: int |
     for label in labels:
         if labels.count(label) > 1:
             raise ValueError(f"keeper {label!r} given twice; compare distinct keepers")
-    kw = {"frames_per_trial": 200, "untouched_time": 100, "deterministic": True, "recorder": None}
+    kw = {"frames_per_trial": 200, "untouched_time": 100, "noise": True, "recorder": None}
     unknown = set(options) - set(kw)
     if unknown:
         raise TypeError(f"compare_keepers got unknown options {sorted(unknown)}; allowed: {sorted(kw)}")
@@ -359,6 +359,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="cycles before a trial ends OUT_OF_TIME (default: 200)")
     p.add_argument("--record", choices=("goals",), default=None,
                    help="goals: write the trials with a goal conceded to recordings/ (rerun .rrd)")
+    p.add_argument("--no-noise", action="store_true",
+                   help="turn the server's noise off (HFO's --deterministic); by default it is on, as HFO runs")
     return p
 
 
@@ -397,7 +399,7 @@ def _main(argv) -> int:
                 raise UsageError(f"--record: cannot write {path} ({exc.strerror or exc})") from None
         try:
             results.append(_run(keeper, label, offense, args.episodes, args.seed, args.frames_per_trial, 100,
-                                True, recorder))
+                                not args.no_noise, recorder))
         finally:
             if recorder is not None:
                 recorder.close()
@@ -405,7 +407,8 @@ def _main(argv) -> int:
     out = {"results": results, "pairs": pairwise_goal_tests(results), "alpha": ALPHA}
     results = out["results"]
     print(f"keepers v {results[0]['attackers']} {offense.name} attackers: {args.episodes} trials each, seed "
-          f"{args.seed}, frames_per_trial {args.frames_per_trial}, deterministic; 95% Wilson intervals")
+          f"{args.seed}, frames_per_trial {args.frames_per_trial}, {'no noise' if args.no_noise else 'server noise'}; "
+          "95% Wilson intervals")
     print()
     print(format_results(results))
     if out["pairs"]:

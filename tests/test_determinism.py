@@ -5,12 +5,12 @@ import pytest
 
 from hfo_sim.game import HFOGame
 
-KEYS = ("ball_pos", "ball_vel", "attackers_pos", "attackers_vel", "keeper_pos", "keeper_vel")
+KEYS = ("ball_pos", "ball_vel", "attackers_pos", "attackers_vel", "attackers_body", "keeper_pos", "keeper_vel")
 
 
-def trajectory(seed, trials=4, deterministic=True, warmup=0, policy_seed=99):
+def trajectory(seed, trials=4, noise=True, warmup=0, policy_seed=99):
     """Concatenated state() arrays of every cycle of `trials` trials (default keeper, random ball actions)."""
-    g = HFOGame(offense=3, seed=seed, deterministic=deterministic)
+    g = HFOGame(offense=3, seed=seed, noise=noise)
     rng = np.random.default_rng(policy_seed)
     for _ in range(warmup):           # other trials first: the reset(seed) below must not depend on them
         g.reset()
@@ -31,26 +31,26 @@ def trajectory(seed, trials=4, deterministic=True, warmup=0, policy_seed=99):
     return np.array(rows), statuses
 
 
-@pytest.mark.parametrize("deterministic", [True, False])
-def test_same_seed_identical_bit_for_bit(deterministic):
-    a, sa = trajectory(5, deterministic=deterministic)
-    b, sb = trajectory(5, deterministic=deterministic, warmup=3)
+@pytest.mark.parametrize("noise", [True, False])
+def test_same_seed_identical_bit_for_bit(noise):
+    a, sa = trajectory(5, noise=noise)
+    b, sb = trajectory(5, noise=noise, warmup=3)
     assert sa == sb
     assert a.shape == b.shape and a.shape[0] > 20
     assert a.tobytes() == b.tobytes()
 
 
-@pytest.mark.parametrize("deterministic", [True, False])
-def test_different_seeds_differ(deterministic):
-    a, _ = trajectory(5, deterministic=deterministic)
-    b, _ = trajectory(6, deterministic=deterministic)
+@pytest.mark.parametrize("noise", [True, False])
+def test_different_seeds_differ(noise):
+    a, _ = trajectory(5, noise=noise)
+    b, _ = trajectory(6, noise=noise)
     n = min(len(a), len(b))
     assert not np.array_equal(a[:n], b[:n])
 
 
 def test_noise_changes_the_trajectory():
-    a, _ = trajectory(5, deterministic=True)
-    b, _ = trajectory(5, deterministic=False)
+    a, _ = trajectory(5, noise=False)
+    b, _ = trajectory(5, noise=True)
     n = min(len(a), len(b))
     assert not np.array_equal(a[:n], b[:n])
     # the reset itself draws the same positions: the first cycle starts from the same place

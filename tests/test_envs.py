@@ -143,36 +143,36 @@ def test_gym_episodes_end_consistently(offense):
 
 
 def test_gym_seeded_reproducibility_bit_for_bit():
-    a = run_gym(HFOEnv(offense=3, deterministic=False), seed=123, n_episodes=4)
-    b = run_gym(HFOEnv(offense=3, deterministic=False), seed=123, n_episodes=4)
+    a = run_gym(HFOEnv(offense=3, noise=True), seed=123, n_episodes=4)
+    b = run_gym(HFOEnv(offense=3, noise=True), seed=123, n_episodes=4)
     assert a == b
-    c = run_gym(HFOEnv(offense=3, deterministic=False), seed=124, n_episodes=4)
+    c = run_gym(HFOEnv(offense=3, noise=True), seed=124, n_episodes=4)
     assert a != c
 
 
 def test_gym_passes_kwargs_to_the_game():
     keeper = StaticKeeper()
     env = gymnasium.make("hfo_sim/HFO-v0", offense=2, keeper=keeper, frames_per_trial=50, untouched_time=30,
-                         deterministic=False, offense_on_ball=True).unwrapped
+                         noise=True, offense_on_ball=True).unwrapped
     g = env.game
     assert g.keeper is keeper and g.n_agents == 2
     assert g.frames_per_trial == 50 and g.untouched_time == 30
-    assert g.deterministic is False and g.offense_on_ball is True
+    assert g.noise is True and g.offense_on_ball is True
     env.reset(seed=0)
     while True:
         _, _, term, trunc, info = env.step(3)
         if term or trunc:
             break
-    assert g.episode_cycles <= 50
+    assert g.episode_cycles <= 51          # HFO ends a trial when it has run MORE than frames_per_trial cycles
 
 
 def test_parallel_passes_kwargs_to_the_game():
     keeper = LineKeeper()
-    env = parallel_env(offense=1, keeper=keeper, frames_per_trial=40, untouched_time=25, deterministic=False,
+    env = parallel_env(offense=1, keeper=keeper, frames_per_trial=40, untouched_time=25, noise=True,
                        offense_on_ball=True)
     g = env.game
     assert g.keeper is keeper and g.n_agents == 1 and env.possible_agents == ["offense_0"]
-    assert (g.frames_per_trial, g.untouched_time, g.deterministic, g.offense_on_ball) == (40, 25, False, True)
+    assert (g.frames_per_trial, g.untouched_time, g.noise, g.offense_on_ball) == (40, 25, True, True)
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -308,7 +308,7 @@ def test_parallel_illegal_actions():
 
 def test_parallel_seeded_reproducibility_bit_for_bit():
     def transcript(seed):
-        env = parallel_env(offense=3, deterministic=False)
+        env = parallel_env(offense=3, noise=True)
         rng = np.random.default_rng(0)
         out = []
         for ep in range(3):

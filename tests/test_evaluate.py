@@ -3,6 +3,7 @@ offenses (shipped, user, broken, saved teams), the printed tables and the CLI's 
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -79,12 +80,12 @@ def test_same_seed_same_results_and_keepers_share_the_starts():
     assert not np.array_equal(a["cycles"], other["cycles"])
     # every keeper's trial i starts from the same field: the first view of each trial matches
     firsts = {}
-    for spec in ("agent2d", "static"):
+    for spec in ("line", "static"):
         spy = FirstViewSpy(spec)
         evaluate_keeper(spy, "random", 5, seed=3)
         firsts[spec] = spy.first
-    assert len(firsts["agent2d"]) == 5 and len({f[0] for f in firsts["agent2d"]}) == 5
-    assert firsts["agent2d"] == firsts["static"]
+    assert len(firsts["line"]) == 5 and len({f[0] for f in firsts["line"]}) == 5
+    assert firsts["line"] == firsts["static"]
 
 
 class FirstViewSpy:
@@ -284,7 +285,10 @@ def test_printed_table_parses_and_matches_the_api(capsys):
             assert (lo, hi) == pytest.approx(res["ci95"][name], abs=5e-4)
             total += rate
         assert total == pytest.approx(1.0, abs=2e-3)
-        assert float(row[6]) == pytest.approx(res["mean_cycles_to_goal"], abs=0.05)
+        if row[6] == "n/a":
+            assert math.isnan(res["mean_cycles_to_goal"])
+        else:
+            assert float(row[6]) == pytest.approx(res["mean_cycles_to_goal"], abs=0.05)
     pairs = _rows(out, "keeper A")
     assert [(p[0], p[1]) for p in pairs] == [("agent2d", "line"), ("agent2d", "static"), ("line", "static")]
     for p, q in zip(pairs, api["pairs"]):

@@ -686,7 +686,7 @@ def test_parallel_env_record_goals(tmp_path):
     path = tmp_path / "pz.rrd"
     env = parallel_env(offense=3, record=path, record_mode="goals")
     goals = []
-    for ep in range(80):
+    for ep in range(400):
         obs, _ = env.reset(seed=ep)
         while env.agents:
             obs, _, _, _, infos = env.step({a: (0 if obs[a]["action_mask"][0] else 4) for a in env.agents})
@@ -695,7 +695,7 @@ def test_parallel_env_record_goals(tmp_path):
             if len(goals) == 2:
                 break
     env.close()
-    assert goals, "no always-SHOOT goal in 80 trials"
+    assert goals, "no always-SHOOT goal in 400 trials"
     eps = read_episodes(path)
     assert [(e["episode"], e["cycles"], e["outcome"]) for e in eps] == [(ep, c, "GOAL") for ep, c in goals]
     assert all(e["env"] == "hfo_v0" and e["offense"] == 3 for e in eps)

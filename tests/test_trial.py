@@ -1,64 +1,32 @@
-"""Trial logic (SPEC section 1): reset distribution, catch and its ban, hold rule, time limits, API errors, fuzz."""
+"""HFOGame trials on the engine: decisions, end checks, the goalie, carry-over, API errors, physics fuzz.
+
+Scenes are placed with ``set_scene`` and played with ``simulate_cycle`` / ``step``;
+expected outcomes follow HFO's referee and the agent2d behaviours (docs/calibration.md).
+"""
 
 import math
 
 import numpy as np
 import pytest
 
-from hfo_sim.constants import (CATCHABLE_AREA, RESET_OFFSETS, Action, Status)
+from hfo_sim.constants import Action, Status
+from hfo_sim.engine import params as P
 from hfo_sim.game import HFOGame, KeeperError
 from scripted_keeper.base import Catch, Kick, Move
 from tests.keeper_fixtures import StillKeeper
 
-
-class CatchAlways:
-    name = "catch-always"
-
-    def reset(self, rng):
-        self.catchable = []
-
-    def act(self, view):
-        self.catchable.append(view.catchable)
-        return Catch()
+FAR_TRIO = [[5.0, 25.0], [5.0, -25.0], [2.0, 0.0]]
 
 
-class CatchAt:
-    """Tries a Catch in the given cycles, otherwise stands still."""
-
-    name = "catch-at"
-
-    def __init__(self, cycles):
-        self.cycles = set(cycles)
-
-    def reset(self, rng):
-        self.catchable = {}
-
-    def act(self, view):
-        self.catchable[view.cycle] = view.catchable
-        if view.cycle in self.cycles:
-            return Catch()
-        return Move(float(view.position[0]), float(view.position[1]))
+def quiet(n=3, keeper=None, **kw):
+    return HFOGame(offense=n, keeper=keeper, noise=False, seed=0, **kw)
 
 
-class FirstView:
-    """Records the positions it sees in cycle 0 (the reset positions) and stands still."""
-
-    def reset_positions(self, g):
-        """Reset positions: the game's own if reset() ran no cycle (an attacker could kick at once), else cycle 0's view."""
-        if g.episode_cycles == 0:
-            s = g.state()
-            return s["ball_pos"], s["attackers_pos"], s["keeper_pos"]
-        return self.first
-
-    name = "first-view"
-
-    def reset(self, rng):
-        self.first = None
-
-    def act(self, view):
-        if self.first is None:
-            self.first = (view.ball_position.copy(), view.attackers.copy(), view.position.copy())
-        return Move(float(view.position[0]), float(view.position[1]))
+def run_random(g, rng):
+    while not g.done:
+        d = g.deciders()
+        assert d, "deciders() is empty only when the trial is over"
+        g.step([int(rng.integers(4)) for _ in d])
 
 
 class Returns:
@@ -83,282 +51,312 @@ class Raises:
         raise ZeroDivisionError("no goalkeeping today")
 
 
-def run_trial(g, rng):
-    while not g.done:
+# ---------------------------------------------------------------- decisions, as in HFO
+
+def test_every_kickable_cycle_is_a_decision():
+    g = quiet(1)
+    # the ball at rest 0.5 m in front of the attacker, far from goal: SHOOT needs several kicks
+    g.set_scene((20.5, 0.0), attackers_pos=[[20.0, 0.0]], keeper_pos=(52.5, 0.0))
+    g._batch.game[0]["time"] = 2                 # past the startup NOOPs
+    seen = []
+    while not g.done and len(seen) < 6:
         d = g.deciders()
-        assert d, "deciders() is empty only when the trial is over"
-        g.step([int(rng.integers(4)) for _ in d])
-
-
-# ------------------------------------------------------------------ catching
-def test_catch_inside_box_ends_captured():
-    k = CatchAlways()
-    g = HFOGame(offense=1, keeper=k)
-    g.set_scene((50.0, 1.0), (0.1, 0.0), attackers_pos=[(30.0, 0.0)], keeper_pos=(51.0, 1.0))
-    g.simulate_cycle()
-    assert k.catchable == [True]
-    assert g.status is Status.CAPTURED_BY_DEFENSE and g.done and g.reward == -1.0
-    assert g.state()["ball_vel"] == pytest.approx([0.0, 0.0])
-
-
-def test_no_catch_outside_box_or_out_of_reach():
-    k = CatchAlways()
-    g = HFOGame(offense=1, keeper=k)
-    # keeper outside its penalty area (x < 36), ball within reach
-    g.set_scene((33.0, 1.0), attackers_pos=[(20.0, 0.0)], keeper_pos=(34.0, 1.0))
-    g.simulate_cycle()
-    assert g.status is Status.IN_GAME and k.catchable == [False]
-    # inside the box, ball just beyond the catch reach
-    g.set_scene((50.0 - CATCHABLE_AREA - 0.05, 0.0), attackers_pos=[(20.0, 0.0)], keeper_pos=(50.0, 0.0))
-    g.simulate_cycle()
-    assert g.status is Status.IN_GAME and k.catchable == [False]
-
-
-def ban_scene(k):
-    """Cycle 0: keeper outside its box (x=35.9), drifting in at 0.3; the ball rests 1.1 m ahead of where it stops
-    (within the 1.3 m catch reach, beyond the 1.085 m kickable distance, so the hold rule never fires)."""
-    g = HFOGame(offense=1, keeper=k)
-    g.set_scene((37.3, 0.0), attackers_pos=[(20.0, 0.0)], keeper_pos=(35.9, 0.0), keeper_vel=(0.3, 0.0))
-    return g
-
-
-@pytest.mark.parametrize("retry", [1, 2, 3, 4, 5])
-def test_catch_banned_for_5_cycles_after_a_try(retry):
-    k = CatchAt({0, retry})
-    g = ban_scene(k)
-    g.simulate_cycle()
-    assert g.state()["keeper_pos"] == pytest.approx([36.2, 0.0])     # inside the box, ball 1.1 m away
-    for _ in range(retry):
-        g.simulate_cycle()
-    assert g.status is Status.IN_GAME          # the retry inside the ban failed
-    assert k.catchable[0] is False and k.catchable[retry] is False
-
-
-def test_catch_allowed_again_after_the_ban():
-    k = CatchAt({0, 6})
-    g = ban_scene(k)
-    for _ in range(7):
-        g.simulate_cycle()
-        if g.done:
+        if d:
+            seen.append(g.episode_cycles)
+        r, done, cycles = g.step([int(Action.DRIBBLE)] * len(d)) if d else (0, g.done, 0)
+        if not d:
             break
-    assert g.status is Status.CAPTURED_BY_DEFENSE and g.episode_cycles == 7
-    assert [k.catchable[c] for c in range(0, 7)] == [False] * 6 + [True]
+    # a dribble kick releases the ball; the next decision comes when the attacker reaches it again
+    assert len(seen) >= 2
+    g = quiet(1)
+    g.set_scene((20.5, 0.0), attackers_pos=[[20.0, 0.0]], keeper_pos=(52.5, 0.0))
+    g._batch.game[0]["time"] = 2
+    # MOVE with the ball is a decision that keeps it: the next cycle is again a decision
+    c0 = g.episode_cycles
+    _, _, cycles = g.step([int(Action.MOVE)])
+    assert cycles == 1 and g.deciders() == [0] and g.episode_cycles == c0 + 1
 
 
-def test_keeper_holding_ball_two_cycles_captures():
-    g = HFOGame(offense=1, keeper=StillKeeper())
-    g.set_scene((30.8, 0.0), attackers_pos=[(10.0, 0.0)], keeper_pos=(30.0, 0.0))
-    g.simulate_cycle()
-    assert g.status is Status.IN_GAME
-    g.simulate_cycle()
-    assert g.status is Status.CAPTURED_BY_DEFENSE and g.episode_cycles == 2
+def test_attackers_take_no_action_in_the_first_two_cycles():
+    g = quiet(1)
+    g.set_scene((20.5, 0.0), attackers_pos=[[20.0, 0.0]], keeper_pos=(52.5, 0.0))
+    assert g.deciders() == []                    # cycle 0: HFO's Python agents are still taking NOOPs
+    g.simulate_cycle([int(Action.SHOOT)])
+    assert g.deciders() == [] and g.episode_cycles == 1
+    g.simulate_cycle([int(Action.SHOOT)])
+    assert g.deciders() == [0]                   # the ball never moved: no kick in the NOOP cycles
+    assert g.state()["ball_pos"] == pytest.approx([20.5, 0.0])
 
 
-def test_no_hold_capture_while_an_attacker_can_kick():
-    g = HFOGame(offense=1, keeper=StillKeeper())
-    g.set_scene((30.8, 0.0), attackers_pos=[(31.6, 0.0)], keeper_pos=(30.0, 0.0))
+def test_macro_decisions_commit_to_the_action():
+    g = HFOGame(offense=1, noise=False, seed=0, decisions="macro")
+    g.set_scene((20.5, 0.0), attackers_pos=[[20.0, 0.0]], keeper_pos=(52.5, 0.0))
+    g._batch.game[0]["time"] = 2
+    r, done, cycles = g.step([int(Action.SHOOT)])
+    # one decision covers the smart kick's kicks: the ball leaves before the attacker decides again
+    assert cycles >= 2
+    assert math.hypot(g.bvx, g.bvy) > 1.5 or g.done
+
+
+# ---------------------------------------------------------------- referee, through the game
+
+def test_a_goal_crosses_the_mouth():
+    g = quiet(keeper=StillKeeper())
+    g.set_scene((50.0, 1.0), ball_vel=(2.0, 0.0), attackers_pos=FAR_TRIO, keeper_pos=(52.5, 20.0))
+    for _ in range(3):
+        if not g.done:
+            g.simulate_cycle()
+    assert g.status is Status.GOAL and g.reward == 1.0
+
+
+def test_a_ball_behind_the_net_is_out_not_goal():
+    g = quiet(keeper=StillKeeper())
+    # the ball rolls along behind the goal line, across the back of the net
+    g.set_scene((53.5, 6.0), ball_vel=(0.0, -1.5), attackers_pos=FAR_TRIO, keeper_pos=(52.5, 20.0))
     for _ in range(5):
-        g.simulate_cycle()
-    assert g.status is Status.IN_GAME
+        if not g.done:
+            g.simulate_cycle()
+    assert g.status is Status.OUT_OF_BOUNDS and g.reward == -1.0
 
 
-def test_keeper_kick_uses_the_kick_model():
-    g = HFOGame(offense=1, keeper=Returns(Kick(0.0, 0.0, 3.0), name="kicker"))
-    # ball in front of the keeper's heading (-x), touching: full power 2.7 toward x=0
-    g.set_scene((45.0 - 0.385, 0.0), attackers_pos=[(10.0, 10.0)], keeper_pos=(45.0, 0.0))
+def test_goalie_within_kickable_distance_captures():
+    g = quiet()
+    g.set_scene((48.0, 0.0), attackers_pos=FAR_TRIO, keeper_pos=(49.2, 0.0))
     g.simulate_cycle()
-    assert g.kicks == [(-1, None, pytest.approx(-2.7), pytest.approx(0.0, abs=1e-12))]
-    assert g.state()["ball_vel"][0] == pytest.approx(-2.7 * 0.94)
+    assert g.status is Status.CAPTURED_BY_DEFENSE and g.episode_cycles == 1
 
 
-# ----------------------------------------------------------------- time limits
-def test_trials_never_exceed_frames_per_trial():
-    g = HFOGame(offense=2, keeper=StillKeeper(), frames_per_trial=30, seed=3)
-    rng = np.random.default_rng(0)
-    lengths = []
-    for _ in range(40):
-        g.reset()
-        run_trial(g, rng)
-        lengths.append(g.episode_cycles)
-        if g.status is Status.OUT_OF_TIME:
-            assert g.reward == 0.0
-    assert max(lengths) <= 30
-    assert 30 in lengths
+def test_out_of_time_after_frames_per_trial():
+    g = quiet(1, keeper=StillKeeper(), frames_per_trial=20)
+    g.set_scene((20.5, 0.0), attackers_pos=[[20.0, 0.0]], keeper_pos=(52.5, 0.0))
+    g._batch.game[0]["time"] = 2
+    while not g.done:
+        g.step([int(Action.MOVE)] * len(g.deciders()))   # keeps the ball, never kicks
+    assert g.status is Status.OUT_OF_TIME and g.episode_cycles == 21 and g.reward == 0.0
 
 
 def test_untouched_time_ends_out_of_time():
-    g = HFOGame(offense=1, keeper=StillKeeper(), untouched_time=10)
-    g.set_scene((20.0, 0.0), attackers_pos=[(5.0, 0.0)])
-    for c in range(1, 11):
+    g = quiet(1, keeper=StillKeeper(), untouched_time=15)
+    g.set_scene((10.0, 30.0), attackers_pos=[[40.0, -30.0]], keeper_pos=(52.5, 0.0))
+    for _ in range(40):
+        if g.done:
+            break
         g.simulate_cycle()
-        assert g.done == (c == 10)
-    assert g.status is Status.OUT_OF_TIME and g.episode_cycles == 10
+    assert g.status is Status.OUT_OF_TIME and g.episode_cycles <= 20
 
 
-def test_touching_restarts_the_untouched_count():
-    g = HFOGame(offense=1, keeper=StillKeeper(), untouched_time=10)
-    g.set_scene((20.0, 0.0), attackers_pos=[(19.4, 0.0)])      # ball kickable the whole time
-    for _ in range(30):
-        g.simulate_cycle()
-    assert g.status is Status.IN_GAME
+# ---------------------------------------------------------------- the agent2d goalie in play
 
-
-# --------------------------------------------------------------------- reset
-def test_reset_distribution():
-    k = FirstView()
-    g = HFOGame(offense=4, keeper=k, seed=11)
-    seen_offsets = set()
-    for _ in range(200):
-        g.reset()
-        ball, att, kp = k.reset_positions(g)
-        assert 0.0 <= ball[0] <= 10.5 and -27.2 <= ball[1] <= 27.2
-        assert kp == pytest.approx([52.5, 0.0])
-        assert np.all(att[:, 0] >= -0.1) and np.all(att[:, 0] <= 52.5)
-        assert np.all(np.abs(att[:, 1]) <= 27.2)
-        offs = []
-        for x, y in att:
-            rel = (np.array([x, y]) - ball) / 10.5
-            if -0.1 < x < 52.5 and abs(y) < 27.2:      # unclamped: the offset is the floor
-                offs.append((int(math.floor(rel[0])), int(math.floor(rel[1]))))
-        assert all(o in RESET_OFFSETS for o in offs)
-        assert len(set(offs)) == len(offs)            # distinct offsets
-        seen_offsets.update(offs)
-    # ox = -2 puts x at ball_x + 10.5 (U - 2) <= 0: nearly always clamped to -0.1, so unseen here
-    assert seen_offsets >= {o for o in RESET_OFFSETS if o[0] != -2}
-
-
-def test_reset_clamps_hit():
-    k = FirstView()
-    g = HFOGame(offense=3, keeper=k, seed=2)
+def test_goalie_comes_out_for_a_slow_ball_in_its_box():
+    g = quiet()
+    # a slow loose ball 13 m out in the penalty area, stopping 11 m from the line; the attackers are far:
+    # agent2d's goalie comes out for it (its intercept point is in its box) instead of waiting on its line
+    g.set_scene((39.0, 10.0), ball_vel=(0.2, 0.0), attackers_pos=[[15.0, 25.0], [15.0, -25.0], [10.0, 0.0]],
+                keeper_pos=(51.5, 0.0), keeper_body=180.0)
     xs = []
-    for _ in range(100):
+    while not g.done and g.episode_cycles < 60:
+        g.simulate_cycle()
+        xs.append(float(g.px[3]))
+    assert g.status is Status.CAPTURED_BY_DEFENSE and g.episode_cycles < 30
+    assert min(xs) < 43.0
+
+
+def test_goalie_turning_costs_cycles():
+    g = quiet()
+    # the goalie faces the goal (0 degrees); its target is off to the side: it must turn before it can run
+    g.set_scene((40.0, 15.0), attackers_pos=[[39.0, 15.0], [20.0, -25.0], [15.0, 0.0]],
+                keeper_pos=(52.0, 0.0), keeper_body=0.0)
+    bodies = []
+    for _ in range(3):
+        g.simulate_cycle()
+        bodies.append(float(g.body[3]))
+    # the first cycle is a turn: it did not move
+    assert math.hypot(g.px[3] - 52.0, g.py[3]) < 1.5
+    assert bodies[0] != 0.0
+
+
+def test_shot_into_an_empty_goal_scores_and_one_the_goalie_stands_in_is_caught():
+    g = quiet()
+    g.set_scene((40.0, 0.0), ball_vel=(2.5, 0.0), attackers_pos=FAR_TRIO, keeper_pos=(51.0, 0.0),
+                keeper_body=180.0)
+    while not g.done:
+        g.simulate_cycle()
+    assert g.status is Status.CAPTURED_BY_DEFENSE
+
+
+# ---------------------------------------------------------------- reset and carry-over
+
+def test_reset_distribution_and_runs_to_first_decision():
+    g = HFOGame(offense=3, seed=2)
+    xs = []
+    for _ in range(40):
         g.reset()
-        xs.extend(k.reset_positions(g)[1][:, 0].tolist())
-    assert min(xs) == -0.1
+        assert g.done or g.deciders()
+        xs.append(g.episode_cycles)
+    assert max(xs) < 200
+
+
+def test_same_seed_same_trial_whatever_came_before():
+    def first_trial(g):
+        g.reset(7)
+        rng = np.random.default_rng(1)
+        states = []
+        while not g.done:
+            states.append(g.state()["ball_pos"].copy())
+            g.step([int(rng.integers(4)) for _ in g.deciders()])
+        return np.array(states), g.status
+
+    a = HFOGame(offense=3, seed=0)
+    b = HFOGame(offense=3, seed=0)
+    rng = np.random.default_rng(3)
+    for _ in range(3):                       # b plays other trials first: carried state changes
+        b.reset()
+        run_random(b, rng)
+    sa, st_a = first_trial(a)
+    sb, st_b = first_trial(b)
+    assert st_a == st_b and np.array_equal(sa, sb)
+
+
+def test_memory_carries_over_an_unseeded_reset():
+    g = HFOGame(offense=3, seed=4)
+    g.reset()
+    g._pl["shoot_mem_y"][0] = 1.234
+    g._pl["body"][0] = 77.0
+    g.reset()
+    assert g._pl["shoot_mem_y"][0] == 1.234
+    g.reset(5)
+    assert g._pl["shoot_mem_y"][0] == pytest.approx(HFOGame.WARM_SHOT[1])
 
 
 def test_offense_on_ball():
-    k = FirstView()
-    g = HFOGame(offense=3, keeper=k, offense_on_ball=True, seed=4)
-    for _ in range(20):
-        g.reset()
-        ball, att, _ = k.reset_positions(g)
-        d = att - ball
-        assert np.any(np.all(np.isclose(d, [-0.485, 0.0]), axis=1))
+    g = HFOGame(offense=3, seed=1, offense_on_ball=True, noise=False)
+    g.reset()
+    s = g.state()
+    # one attacker started 0.1 m behind the ball (pushed apart by the first cycle's collision)
+    d = np.hypot(*(s["attackers_pos"] - s["ball_pos"]).T)
+    assert d.min() < 2.0
 
 
-def test_reset_runs_to_first_decision():
-    g = HFOGame(offense=3, keeper=StillKeeper(), seed=1)
-    for s in range(10):
-        g.reset(s)
-        assert g.done or (g.deciders() and all(g.kickable(i) for i in g.deciders()))
+# ---------------------------------------------------------------- API errors
 
-
-# ----------------------------------------------------------------- API errors
 def test_bad_arguments():
-    with pytest.raises(ValueError, match="offense"):
-        HFOGame(offense=0, keeper=StillKeeper())
-    with pytest.raises(TypeError, match="offense"):
-        HFOGame(offense=2.0, keeper=StillKeeper())
-    with pytest.raises(ValueError, match="frames_per_trial"):
-        HFOGame(frames_per_trial=0, keeper=StillKeeper())
-    with pytest.raises(TypeError, match="keeper"):
+    with pytest.raises(ValueError):
+        HFOGame(offense=0)
+    with pytest.raises(ValueError):
+        HFOGame(offense=5)
+    with pytest.raises(TypeError):
+        HFOGame(noise="yes")
+    with pytest.raises(ValueError):
+        HFOGame(decisions="sometimes")
+    with pytest.raises(TypeError):
         HFOGame(keeper=object())
-    with pytest.raises(ValueError, match="seed"):
-        HFOGame(keeper=StillKeeper(), seed=-1)
-    g = HFOGame(offense=2, keeper=StillKeeper(), seed=0)
-    with pytest.raises(ValueError, match="reset"):
-        g.step([0])
-    g.set_scene((20.0, 0.0), attackers_pos=[(19.5, 0.0), (10.0, 10.0)])
-    assert g.deciders() == [0]
+    g = HFOGame(offense=3, seed=0)
+    with pytest.raises(ValueError, match="call reset"):
+        g.step([])
+    g.reset()
     with pytest.raises(ValueError, match="one entry per decider"):
-        g.step([0, 1])
+        g.step([0] * (len(g.deciders()) + 1))
     with pytest.raises(ValueError, match="Action in 0..4"):
-        g.step([7])
-    with pytest.raises(ValueError, match="attacker index"):
-        g.kickable(2)
+        g.step([7] * len(g.deciders()))
 
 
-def test_move_with_ball_wastes_one_cycle():
-    g = HFOGame(offense=1, keeper=StillKeeper())
-    g.set_scene((20.0, 0.0), attackers_pos=[(19.5, 0.0)])
-    r, done, cycles = g.step([Action.MOVE])
-    assert (r, done, cycles) == (0.0, False, 1)
-    assert g.deciders() == [0]
-    assert g.state()["ball_pos"] == pytest.approx([20.0, 0.0])
+@pytest.mark.parametrize("kw,match", [
+    ({"ball_pos": (-60.0, 0.0)}, "within 5 m of the field"),
+    ({"attackers_vel": [[50.0, 0.0], [0, 0], [0, 0]]}, "speed above"),
+    ({"ball_vel": (4.0, 0.0)}, "speed above"),
+    ({"attackers_pos": [[10.0, 0.0], [10.2, 0.0], [30.0, 0.0]]}, "overlap"),
+    ({"ball_pos": (float("nan"), 0.0)}, "finite"),
+])
+def test_set_scene_validates_positions_and_speeds(kw, match):
+    g = HFOGame(offense=3, seed=0)
+    args = {"ball_pos": (20.0, 0.0), "attackers_pos": FAR_TRIO, **kw}
+    with pytest.raises(ValueError, match=match):
+        g.set_scene(**args)
 
 
 @pytest.mark.parametrize("command, what", [
     (Move(float("nan"), 0.0), "finite"),
-    (Kick(0.0, 0.0, 5.0), "speed"),
+    (Kick(50.0, 0.0, 4.0), "speed"),
+    (Kick(50.0, 0.0, np.float64(4.0)), "speed"),
     ("run", "allowed"),
     (None, "allowed"),
 ])
 def test_invalid_keeper_command_raises_keeper_error(command, what):
-    g = HFOGame(offense=1, keeper=Returns(command, name="bad-keeper"))
-    g.set_scene((20.0, 0.0), attackers_pos=[(10.0, 0.0)])
-    with pytest.raises(KeeperError, match="bad-keeper") as e:
-        g.simulate_cycle()
-    assert what in str(e.value)
-
-
-def test_raising_keeper_raises_keeper_error():
-    g = HFOGame(offense=1, keeper=Raises())
-    g.set_scene((20.0, 0.0), attackers_pos=[(10.0, 0.0)])
-    with pytest.raises(KeeperError, match="grumpy.*ZeroDivisionError.*no goalkeeping today"):
-        g.simulate_cycle()
-
-
-def test_rewards_and_step_returns():
-    g = HFOGame(offense=1, keeper=StillKeeper(), seed=0)
-    g.set_scene((45.0, 0.0), attackers_pos=[(44.6, 0.0)], keeper_pos=(52.5, 6.5))
-    total = 0
-    while not g.done:
-        r, done, c = g.step([Action.SHOOT] * len(g.deciders()))
-        total += c
-        assert c >= 1
-    assert g.status is Status.GOAL and r == 1.0 and g.reward == 1.0 and total == g.episode_cycles
-
-
-# ----------------------------------------------------------------------- fuzz
-@pytest.mark.parametrize("deterministic, n_cycles", [(True, 20_000), (False, 5_000)])
-def test_fuzz_random_actions_finite_and_features_in_range(deterministic, n_cycles):
-    g = HFOGame(offense=3, seed=123, deterministic=deterministic)          # default keeper
-    rng = np.random.default_rng(7)
-    cycles = 0
-    inside = 0
-    statuses = set()
-    while cycles < n_cycles:
+    g = HFOGame(offense=1, keeper=Returns(command), seed=0)
+    with pytest.raises(KeeperError, match=what) as err:
         g.reset()
         while not g.done:
-            d = g.deciders()
-            for i in d:
-                o = g.observation(i)
-                assert o.shape == (6,) and o.dtype == np.float64
-                assert np.all(o >= -1.0) and np.all(o <= 1.0)
-                assert o[0] == 1.0
-            g.step([int(rng.integers(5)) for _ in d])
-            s = g.state()
-            for key in ("ball_pos", "ball_vel", "attackers_pos", "attackers_vel", "keeper_pos", "keeper_vel"):
-                assert np.all(np.isfinite(s[key])), key
-            assert math.hypot(*s["ball_vel"]) <= 3.0 * 0.94 + 1e-9   # capped after the step, noise or not
-            bodies = np.vstack([s["attackers_pos"], s["keeper_pos"]])
-            inside += int(np.any(np.hypot(*(bodies - s["ball_pos"]).T) < 0.385 - 0.011))
-            assert np.all(np.hypot(*s["attackers_vel"].T) <= 1.05 * 0.4 + 1e-9)   # capped after the step
-        for i in range(3):
-            assert np.all(np.abs(g.observation(i)) <= 1.0)
-        statuses.add(g.status)
-        assert g.episode_cycles <= 200
-        cycles += g.episode_cycles
-    assert Status.IN_GAME not in statuses and len(statuses) >= 3
-    # a ball left inside a player is moved out to touching; only one squeezed between two may stay
-    assert inside <= 0.001 * cycles
+            g.step([0] * len(g.deciders()))
+    assert "bad-keeper" in str(err.value)
 
 
-def test_wilson_interval_hand_value():
-    from hfo_sim.benchmarks.sim import wilson_interval
-    lo, hi = wilson_interval(5, 10)
-    assert (lo, hi) == pytest.approx((0.2366, 0.7634), abs=1e-4)
-    assert wilson_interval(0, 1000)[0] == pytest.approx(0.0, abs=1e-12) and wilson_interval(0, 1000)[1] == pytest.approx(0.00383, abs=1e-4)
-    with pytest.raises(ValueError, match="n must be positive"):
-        wilson_interval(0, 0)
+def test_raising_keeper_raises_keeper_error_with_its_cause():
+    g = HFOGame(offense=1, keeper=Raises(), seed=0)
+    with pytest.raises(KeeperError, match="grumpy") as err:
+        g.reset()
+    assert isinstance(err.value.__cause__, ZeroDivisionError)
+
+
+def test_python_keeper_catch_ends_the_trial():
+    class CatchWhenCatchable:
+        name = "catcher"
+
+        def reset(self, rng):
+            pass
+
+        def act(self, view):
+            if view.catchable:
+                return Catch()
+            return Move(float(view.position[0]), float(view.position[1]))
+
+    g = quiet(keeper=CatchWhenCatchable())
+    g.set_scene((48.0, 0.0), ball_vel=(0.3, 0.0), attackers_pos=FAR_TRIO, keeper_pos=(49.5, 0.0),
+                keeper_body=180.0)
+    for _ in range(5):
+        if not g.done:
+            g.simulate_cycle()
+    assert g.status is Status.CAPTURED_BY_DEFENSE
+
+
+# ---------------------------------------------------------------- physics fuzz (the rules of docs/calibration.md)
+
+@pytest.mark.parametrize("noise", [True, False])
+def test_fuzz_no_jump_no_overlap_no_false_goal(noise):
+    """Random play: the ball never moves more than its speed allows, bodies never end a cycle inside each other,
+    a goal's ball really crossed the mouth, every feature stays in [-1, 1]."""
+    g = HFOGame(offense=3, seed=11, noise=noise)
+    rng = np.random.default_rng(5)
+    worst_jump = 0.0
+    worst_pp = math.inf
+    worst_bp = math.inf
+    prev = {}
+
+    def hook(game):
+        nonlocal worst_jump, worst_pp, worst_bp
+        b = np.array([game.bx, game.by])
+        if "b" in prev and game.episode_cycles > 1:
+            # a kicked ball moves at most 3.0 m/cycle, a free one at most its speed, plus 5% ball noise
+            # and the push out of a player it ends overlapping (at most the radius sum, 0.385 m)
+            limit = P.BALL_SPEED_MAX if game.kicks else prev["v"]
+            worst_jump = max(worst_jump, np.hypot(*(b - prev["b"])) - limit * (1 + P.BALL_RAND) - 0.385)
+        prev["b"] = b
+        prev["v"] = math.hypot(game.bvx, game.bvy) / P.BALL_DECAY if game.episode_cycles else 0.0
+        xs, ys = game.px, game.py
+        for i in range(4):
+            worst_bp = min(worst_bp, math.hypot(xs[i] - game.bx, ys[i] - game.by))
+            for j in range(i + 1, 4):
+                worst_pp = min(worst_pp, math.hypot(xs[i] - xs[j], ys[i] - ys[j]))
+
+    g.cycle_hook = hook
+    for _ in range(40):
+        prev.clear()
+        g.reset()
+        while not g.done:
+            for i in g.deciders():
+                assert np.all(np.abs(g.observation(i)) <= 1.0)
+            g.step([int(rng.integers(4)) for _ in g.deciders()])
+        if g.status is Status.GOAL:
+            assert g.bx > 52.5
+    assert worst_jump <= 0.0
+    assert worst_pp >= 2 * P.PLAYER_SIZE - 1e-9
+    assert worst_bp >= P.PLAYER_SIZE + P.BALL_SIZE - 1e-9

@@ -64,7 +64,7 @@ cycles simulated by this ``step`` (by ``reset``: cycles run up to the first deci
 ``offense`` (1-4, default 1), ``teammate_policy`` (default ``"scripted"``),
 and, passed to :class:`HFOGame`: ``keeper`` (a keeper object, or a name or spec as on the command
 line: ``"agent2d"``, ``"line"``, ``"static"``, ``"path/to/file.py:ClassName"``), ``frames_per_trial`` (200),
-``untouched_time`` (100), ``deterministic`` (True: no server noise),
+``untouched_time`` (100), ``noise`` (True: the server's noise, as HFO runs it),
 ``offense_on_ball`` (False). ``render_mode``: only ``None`` (no rendering).
 ``record``: a path; every episode (``record_mode="all"``) or only the goals
 (``record_mode="goals"``) is written to that rerun ``.rrd`` file
@@ -101,7 +101,7 @@ class HFOEnv(gym.Env):
     metadata = {"render_modes": [], "render_fps": 10}
 
     def __init__(self, offense: int = 1, keeper=None, teammate_policy: str = "scripted",
-                 frames_per_trial: int = 200, untouched_time: int = 100, deterministic: bool = True,
+                 frames_per_trial: int = 200, untouched_time: int = 100, noise: bool = True,
                  offense_on_ball: bool = False, render_mode: str | None = None, record=None,
                  record_mode: str = "all"):
         if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
@@ -115,7 +115,7 @@ class HFOEnv(gym.Env):
         self.teammate_policy = teammate_policy
         self._policy = POLICIES[teammate_policy]
         self.game = HFOGame(offense=self.offense, keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
-                            untouched_time=untouched_time, deterministic=deterministic,
+                            untouched_time=untouched_time, noise=noise,
                             offense_on_ball=offense_on_ball)
         self.observation_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
         self.action_space = spaces.Discrete(4)

@@ -29,7 +29,7 @@ agents ``offense_0 .. offense_{n-1}`` against the goalkeeper.
   kick), the next trial seed is drawn and the reset repeats.
 
 Keyword arguments go to :class:`HFOGame`: ``keeper`` (an object, or a name or spec such as ``"line"``), ``frames_per_trial`` (200),
-``untouched_time`` (100), ``deterministic`` (True), ``offense_on_ball`` (False).
+``untouched_time`` (100), ``noise`` (True), ``offense_on_ball`` (False).
 ``record``: a path; every episode (``record_mode="all"``) or only the goals
 (``record_mode="goals"``) is written to that rerun ``.rrd`` file
 (:class:`hfo_sim.recording.EpisodeRecorder`, labels ``env``, ``offense``, ``episode``);
@@ -68,7 +68,7 @@ class HFOParallelEnv(ParallelEnv):
     metadata = {"render_modes": [], "name": "hfo_v0", "is_parallelizable": True}
 
     def __init__(self, offense: int = 3, keeper=None, frames_per_trial: int = 200, untouched_time: int = 100,
-                 deterministic: bool = True, offense_on_ball: bool = False, illegal_action: str = "raise",
+                 noise: bool = True, offense_on_ball: bool = False, illegal_action: str = "raise",
                  render_mode: str | None = None, record=None, record_mode: str = "all"):
         if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
             raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
@@ -79,7 +79,7 @@ class HFOParallelEnv(ParallelEnv):
         self.render_mode = None
         self.illegal_action = illegal_action
         self.game = HFOGame(offense=int(offense), keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
-                            untouched_time=untouched_time, deterministic=deterministic,
+                            untouched_time=untouched_time, noise=noise,
                             offense_on_ball=offense_on_ball)
         self.possible_agents = [f"offense_{i}" for i in range(int(offense))]
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
