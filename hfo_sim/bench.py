@@ -2,12 +2,13 @@
 
 Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check):
 
-- ``sim``: simulated HFO cycles/s, 3 attackers (random ball policy) v the keeper, and bare
-  pymunk stepping of the same bodies with the same sub-steps (target >= 20,000 cycles/s);
+- ``sim``: simulated HFO cycles/s, 3 attackers (random ball policy) v the keeper, and the bare
+  server cycle of the same field (target >= 20,000 cycles/s);
+- ``fidelity``: the outcome statistics of the reference policies beside the real HFO platform's
+  (target: total variation distance <= 0.05, cycles within 15%, kick decisions within 20%);
 - ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
   PettingZoo environments;
-- ``keepers``, ``keeper_harness``: µs per act of the default keeper; cycles/s of each shipped keeper
-  against the scripted attackers;
+- ``keeper_harness``: cycles/s of each shipped keeper against the scripted attackers;
 - ``learners``: µs per agent decision (encode + act + update) (target < 20 µs for HFO);
 - ``advising``: µs per training decision of each strategy (3 tabular learners);
 - ``grid``: core steps/s and one protocol run of Spread (target < 10 s) and Predator-Prey (< 60 s),
@@ -58,10 +59,10 @@ def bench_train(episodes: int = 200, seed: int = 0) -> dict:
 
 SECTIONS = {
     "sim": ("hfo_sim.benchmarks.sim", "bench_sim", {"cycles": 5_000}),
+    "fidelity": ("hfo_sim.benchmarks.fidelity", "bench_fidelity", {"trials": 300}),
     "features": ("hfo_sim.features", "benchmark", {}),
     "gym": ("hfo_sim.envs.gym_env", "benchmark", {}),
     "parallel": ("hfo_sim.envs.parallel_env", "benchmark", {}),
-    "keepers": ("scripted_keeper.agent2d", "benchmark_act", {}),
     "keeper_harness": ("scripted_keeper.evaluate", "bench_evaluate", {"episodes": 30}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("advising", "bench", {}),
@@ -109,13 +110,20 @@ def _from_single_runs(result: dict) -> str:
 ROWS = (
     Row("sim", "sim_cycles_per_s", "HFO, 3 attackers (random ball policy) v keeper", "{:,.0f} cycles/s", ">= 20,000"),
     Row("sim", "us_per_cycle", "  time per cycle", "{:.1f} µs"),
-    Row("sim", "mean_substeps", "  pymunk sub-steps per cycle", "{:.1f}"),
-    Row("sim", "bare_pymunk_cycles_per_s", "bare pymunk stepping of the same bodies, same sub-steps",
+    Row("sim", "server_cycles_per_s", "the server cycle alone (physics, referee; no agent deciding)",
         "{:,.0f} cycles/s"),
+    Row("fidelity", "tv_3v1_random", "fidelity, 3v1 random policy: TV distance of the status mix to HFO's",
+        "{:.3f}", "<= 0.05"),
+    Row("fidelity", "cycles_ratio_3v1_random", "  cycles per trial / HFO's", "{:.2f}", "0.85-1.15"),
+    Row("fidelity", "goal_cycles_ratio_3v1_random", "  cycles to goal / HFO's", "{:.2f}", "0.85-1.15"),
+    Row("fidelity", "decisions_ratio_3v1_random", "  kick decisions per trial / HFO's", "{:.2f}", "0.8-1.2"),
+    Row("fidelity", "tv_3v1_shoot", "fidelity, 3v1 always SHOOT: TV distance to HFO's", "{:.3f}", "<= 0.05"),
+    Row("fidelity", "cycles_ratio_3v1_shoot", "  cycles per trial / HFO's", "{:.2f}", "0.85-1.15"),
+    Row("fidelity", "goal_cycles_ratio_3v1_shoot", "  cycles to goal / HFO's", "{:.2f}", "0.85-1.15"),
+    Row("fidelity", "decisions_ratio_3v1_shoot", "  kick decisions per trial / HFO's", "{:.2f}", "0.8-1.2"),
     Row("features", "hfo_features_us", "the six HFO features of one attacker", "{:.1f} µs"),
     Row("gym", "gym_steps_per_s", "Gymnasium HFO-v0, decisions", "{:,.0f} steps/s"),
     Row("parallel", "parallel_steps_per_s", "PettingZoo parallel_env, decisions", "{:,.0f} steps/s"),
-    Row("keepers", "agent2d_act_us", "default keeper (agent2d), one act", "{:.1f} µs"),
     Row("keeper_harness", "cycles_per_s", "keeper harness, 3 keepers v scripted attackers", "{:,.0f} cycles/s"),
     Row("learners", "hfo_onedtiles_sarsa_us_per_decision",
         "learner decision (encode + act + update), HFO 1-D tiles, SARSA(λ)", "{:.1f} µs", "< 20 µs"),
@@ -195,6 +203,7 @@ def _main(argv) -> int:
     print(_markdown_row(("what", "measured", "target")))
     print("|---|---|---|", flush=True)
     out, skipped = {}, 0
+    tables = []                                  # sections' own tables, printed after the summary
     for name in args.only or list(SECTIONS):
         module, func, quick_kw = SECTIONS[name]
         fn = getattr(importlib.import_module(module), func)
@@ -206,6 +215,11 @@ def _main(argv) -> int:
         skipped += n
         for row in rows:
             print(_markdown_row(row), flush=True)
+        if "markdown" in res:
+            tables.append(res.pop("markdown"))
+    for table in tables:
+        print()
+        print(table)
     if skipped:
         print(f"\n--quick: {plural(skipped, 'extrapolated figure')} left out (a shortened run says nothing about "
               "the targets); run without --quick for them")

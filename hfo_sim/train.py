@@ -351,7 +351,8 @@ def recorded_evaluations(configs: list[RunConfig], runs: int, record_evals: int)
     """Evaluation episodes a sweep's recordings may hold (all of them are goals at worst)."""
     if record_evals == 0:
         return 0
-    return runs * sum(c.episodes // c.eval_every // record_evals * c.eval_episodes for c in configs)
+    # evaluation points k = 0 (the untrained team), 1, ..., episodes // eval_every; every record_evals-th from 0
+    return runs * sum((c.episodes // c.eval_every // record_evals + 1) * c.eval_episodes for c in configs)
 
 
 def _warn_recording_size(args, configs, runs) -> None:

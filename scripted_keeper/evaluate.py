@@ -55,6 +55,7 @@ import numpy as np
 
 from hfo_sim.cli import EXIT_FAILED, Parser, UsageError, exit_process, int_at_least, one_line, run_main
 from hfo_sim.constants import Status
+from hfo_sim.stats import wilson_interval
 from scripted_keeper.base import KeeperError, keeper_name
 from scripted_keeper.loading import is_keeper, load_keeper, raised_by_keeper
 from scripted_keeper.offense import OffenseError, make_offense
@@ -72,31 +73,11 @@ OUTCOME_LABELS = {
     "OUT_OF_BOUNDS": "out of bounds",
     "OUT_OF_TIME": "timeouts (OUT_OF_TIME)",
 }
-#: z of the two-sided 95% normal interval, scipy.stats.norm.ppf(0.975).
-Z95 = 1.959963984540054
 ALPHA = 0.05
 PROG = "scripted_keeper.evaluate"
 
 
 # ----------------------------------------------------------------------------- statistics
-def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion k/n (default 95%), clipped to [0, 1].
-
-    ``(p + z²/2n ± z sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n)`` with p = k/n.
-    """
-    if isinstance(k, bool) or isinstance(n, bool) or not isinstance(k, (int, np.integer)) \
-            or not isinstance(n, (int, np.integer)):
-        raise TypeError(f"k and n must be ints, got {type(k).__name__} and {type(n).__name__}")
-    if n < 1 or not 0 <= k <= n:
-        raise ValueError(f"wilson_interval needs n >= 1 and 0 <= k <= n, got k={k}, n={n}")
-    p = k / n
-    z2 = z * z
-    den = 1.0 + z2 / n
-    centre = (p + z2 / (2 * n)) / den
-    half = z / den * math.sqrt(p * (1.0 - p) / n + z2 / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
-
-
 def mcnemar_exact(a, b) -> dict:
     """McNemar's exact test of paired binary outcomes ``a``, ``b`` (same trials, same order).
 

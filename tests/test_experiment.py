@@ -62,8 +62,11 @@ def test_tiny_sweep_files_and_report(tmp_path, domain):
     per_config: dict[str, list[np.ndarray]] = {}
     for meta, arrays in results.load_all(out):
         cfg = meta["config"]
-        n_points = cfg["episodes"] // cfg["eval_every"]
-        assert arrays["eval_episode"].tolist() == [cfg["eval_every"] * (p + 1) for p in range(n_points)]
+        # an evaluation of the untrained team at episode 0, then every eval_every (none at 0 for Predator-Prey)
+        first = [0] if cfg["eval_episodes"] > 0 else []
+        expected = first + [cfg["eval_every"] * (p + 1) for p in range(cfg["episodes"] // cfg["eval_every"])]
+        n_points = len(expected)
+        assert arrays["eval_episode"].tolist() == expected
         curve = arrays[f"metric_{metric}"]
         assert curve.shape == (n_points,) and np.all(np.isfinite(curve))
         assert len(arrays["train_cycles"]) == cfg["episodes"]
@@ -167,7 +170,7 @@ def test_record_all_logs_sharing_events_into_the_replay(tmp_path, monkeypatch):
                   "--record", "all", "--episodes", "60", "--eval-every", "30", "--eval-episodes", "2") == 0
     (rrd,) = list((out / "recordings").rglob("*.rrd"))
     episodes = read_episodes(rrd)
-    assert len(episodes) == 60 + 2 * 2                   # training and evaluation episodes
+    assert len(episodes) == 60 + 3 * 2                   # training and evaluation episodes (at 0, 30, 60)
     (meta, arrays), = results.load_all(out)
     shared = [t for r in read_rows(rrd, "/events") for t in r["TextLog:text"] if "-> agent" in t]
     assert len(shared) == len(arrays["event_episode"]) > 0
@@ -333,7 +336,7 @@ def test_record_evals_selects_every_nth_evaluation_or_none(tmp_path):
 
     args = ["--domain", "spread", "--episodes", "80", "--eval-every", "20", "--eval-episodes", "2",
             "--record", "all", "--no-report"]
-    for n, expected in (("2", [40, 80]), ("0", [])):
+    for n, expected in (("2", [0, 40, 80]), ("0", [])):
         out = tmp_path / f"every{n}"
         assert _train(*args, "--record-evals", n, "--out", str(out)) == 0
         (rrd,) = (out / "recordings").rglob("*.rrd")
@@ -345,10 +348,10 @@ def test_record_evals_selects_every_nth_evaluation_or_none(tmp_path):
 def test_record_goals_on_the_default_protocol_warns_of_its_size(capsys):
     parse = train.build_parser().parse_args
     configs = train.configs_from_args(parse([]))
-    assert train.recorded_evaluations(configs, 1, 1) == 500 * 100     # HFO: 100 episodes every 20 of 10,000
+    assert train.recorded_evaluations(configs, 1, 1) == 501 * 100     # HFO: 100 episodes at 0 and every 20 of 10,000
     train._warn_recording_size(parse(["--record", "goals"]), configs, 1)
     (line,) = capsys.readouterr().err.strip().splitlines()
-    assert "may record up to 50,000 evaluation episodes" in line and "--record-evals N" in line
+    assert "may record up to 50,100 evaluation episodes" in line and "--record-evals N" in line
     assert "--record-evals 0 only training episodes" in line and "MB" in line
     train._warn_recording_size(parse(["--record", "goals", "--record-evals", "50"]), configs, 1)
     assert capsys.readouterr().err == ""                                # 1,000 episodes: no warning

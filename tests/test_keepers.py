@@ -121,7 +121,7 @@ def play_shot(keeper, ball, target, keeper_pos, speed=3.0):
     """Shoot from ``ball`` toward ``target`` at ``speed`` with idle attackers far away; return the status."""
     from hfo_sim.game import HFOGame
 
-    game = HFOGame(offense=3, keeper=keeper)
+    game = HFOGame(offense=3, keeper=keeper, seed=0)
     dx, dy = target[0] - ball[0], target[1] - ball[1]
     d = math.hypot(dx, dy)
     game.set_scene(ball, (speed * dx / d, speed * dy / d), FAR_TRIO, keeper_pos, keeper_body=180.0)

@@ -430,8 +430,8 @@ def test_sweep_recorder_path_labels_and_runner(tmp_path, monkeypatch):
     finally:
         rec.close()
     eps = read_episodes(tmp_path / rec.path)
-    assert len(eps) == 2 * 3                         # two evaluation points of three episodes
-    assert {e["phase"] for e in eps} == {"eval"} and {e["episode"] for e in eps} == {10, 20}
+    assert len(eps) == 3 * 3                         # three evaluation points (0, 10, 20) of three episodes
+    assert {e["phase"] for e in eps} == {"eval"} and {e["episode"] for e in eps} == {0, 10, 20}
     assert all(e["run"] == 3 and e["method"] == "psaf" and e["budget"] == "150" and e["seed"] == "12345"
                and e["config_id"] == cfg.config_id for e in eps)
     assert all(e["outcome"] in ("COVERED", "OUT_OF_TIME") for e in eps)
@@ -590,7 +590,7 @@ def test_sweep_execute_task_writes_the_run_recording(tmp_path, monkeypatch):
     path = root / "recordings" / cfg.config_id / "run_0000.rrd"
     eps = read_episodes(path)
     phases = [e["phase"] for e in eps]
-    assert phases.count("train") == 20 and phases.count("eval") == 2 * 2
+    assert phases.count("train") == 20 and phases.count("eval") == 3 * 2      # evaluations at 0, 10, 20
     assert [e["episode"] for e in eps if e["phase"] == "train"] == list(range(20))
     assert all(e["method"] == "multi-iql" and e["budget"] == "0" for e in eps)
 

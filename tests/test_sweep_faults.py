@@ -16,7 +16,7 @@ from tests.process_helpers import alive, children, ctrl_c, kill_all, output, sta
 
 #: Spread runs long enough to be interrupted mid-way on any machine (a marker says when they run).
 LONG_SPREAD = ["hfo_sim.train", "--domain", "spread", "--episodes", "500000", "--eval-every", "1000",
-               "--eval-episodes", "5", "--quiet", "--no-report"]
+               "--eval-episodes", "4", "--quiet", "--no-report"]
 TINY_SPREAD = ["--domain", "spread", "--episodes", "40", "--eval-every", "20", "--eval-episodes", "5", "--quiet",
                "--no-report"]
 

@@ -19,11 +19,12 @@ bootstrap is discounted by ``gamma**k`` (SPEC section 4: the reference HFO
 implementation discounts per cycle). In the grid domains every step is one
 cycle, so this is ordinary SARSA(λ)/Q(λ).
 
-Evaluation (every ``eval_every`` training episodes, ``eval_episodes`` episodes):
+Evaluation (before training, at episode 0: the untrained team, as the paper's curves
+start there; then every ``eval_every`` training episodes, ``eval_episodes`` episodes):
 greedy actions (``agent.act(s, explore=False)``), no learning, no sharing, on a
 fixed list of episode seeds drawn once per run, so every evaluation point of a
 run sees the same starts. ``eval_episodes = 0`` (Predator-Prey) averages the
-metric over the block of training episodes instead.
+metric over the block of training episodes instead (no point at episode 0).
 
 Metrics: HFO ``gp`` (% of evaluation episodes with a goal) and ``tg`` (mean
 cycles of the scoring episodes, NaN when none scored); Predator-Prey ``tg``
@@ -181,7 +182,8 @@ class Run:
     def execute(self, progress: Callable[[int, dict], None] | None = None) -> tuple[dict, dict]:
         cfg = self.config
         t0 = time.perf_counter()
-        n_points = cfg.episodes // cfg.eval_every
+        first = 1 if cfg.eval_episodes > 0 else 0          # the evaluation of the untrained team
+        n_points = cfg.episodes // cfg.eval_every + first
         n = len(self.agents)
         eval_episode = np.zeros(n_points, dtype=np.int64)
         metrics = {m: np.full(n_points, np.nan) for m in self.metric_names}
@@ -190,6 +192,20 @@ class Run:
         train_cycles = np.zeros(cfg.episodes, dtype=np.int32)
         train_status = np.zeros(cfg.episodes, dtype="<U20")
         point = 0
+
+        def record(episode, values):
+            nonlocal point
+            eval_episode[point] = episode
+            for m, v in values.items():
+                metrics[m][point] = v
+            spent_ask[point] = self.strategy.spent_ask
+            spent_give[point] = self.strategy.spent_give
+            point += 1
+            if progress is not None:
+                progress(episode, values)
+
+        if first:
+            record(0, self.evaluate(0))
         for ep in range(cfg.episodes):
             self.train_episode(ep)
             train_cycles[ep] = self.domain.episode_cycles
@@ -199,14 +215,7 @@ class Run:
                     values = self.evaluate(ep + 1)
                 else:   # Predator-Prey: the block of training episodes is the evaluation
                     values = {"tg": float(train_cycles[ep + 1 - cfg.eval_every: ep + 1].mean())}
-                eval_episode[point] = ep + 1
-                for m, v in values.items():
-                    metrics[m][point] = v
-                spent_ask[point] = self.strategy.spent_ask
-                spent_give[point] = self.strategy.spent_give
-                point += 1
-                if progress is not None:
-                    progress(ep + 1, values)
+                record(ep + 1, values)
         arrays = {"eval_episode": eval_episode, "spent_ask": spent_ask, "spent_give": spent_give,
                   "train_cycles": train_cycles, "train_status": train_status}
         for m, v in metrics.items():
