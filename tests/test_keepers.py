@@ -121,7 +121,7 @@ def play_shot(keeper, ball, target, keeper_pos, speed=3.0):
     """Shoot from ``ball`` toward ``target`` at ``speed`` with idle attackers far away; return the status."""
     from hfo_sim.game import HFOGame
 
-    game = HFOGame(offense=3, keeper=keeper, seed=0)
+    game = HFOGame(offense=3, keeper=keeper, seed=0, noise=False)
     dx, dy = target[0] - ball[0], target[1] - ball[1]
     d = math.hypot(dx, dy)
     game.set_scene(ball, (speed * dx / d, speed * dy / d), FAR_TRIO, keeper_pos, keeper_body=180.0)
@@ -147,7 +147,7 @@ def test_static_and_line_keepers_concede_at_least_as_many_goals_as_agent2d_again
     goals = {}
     captured = {}
     for keeper in (Agent2DKeeper(), LineKeeper(), StaticKeeper()):
-        game = HFOGame(offense=3, keeper=keeper, seed=0)
+        game = HFOGame(offense=3, keeper=keeper, seed=0, noise=False)
         statuses = []
         for trial in range(30):
             game.reset(1000 + trial)
