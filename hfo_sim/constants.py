@@ -1,8 +1,11 @@
-"""Field, physics and protocol constants of Half Field Offense, and the shared enums.
+"""The shared enums of Half Field Offense and the field facts the code outside the engine uses.
 
-Values are the RoboCup 2D soccer server defaults as used by the HFO platform
-(see ``SPEC.md`` section 1). Units: metres, cycles (1 cycle = 100 ms), speeds
-in metres per cycle. The offense attacks the goal at ``x = +52.5``.
+``Action``, ``Status`` and ``REWARD`` are defined here. The field, ball and player values are
+the RoboCup 2D server's defaults as the HFO platform runs them (docs/hfo.md, "The field");
+the engine's :mod:`hfo_sim.engine.params` holds every server parameter once, and this module
+names the ones the features, the keepers, the policies and the recorder read. Units:
+metres, cycles (1 cycle = 100 ms), speeds in metres per cycle. The offense attacks the goal
+at ``x = +52.5``.
 """
 
 from __future__ import annotations
@@ -10,9 +13,11 @@ from __future__ import annotations
 import math
 from enum import IntEnum
 
+from hfo_sim.engine import params as _server
+
 
 class Action(IntEnum):
-    """The attackers' actions, shared by every environment and learner.
+    """The attackers' actions, shared by every environment and learner (docs/hfo.md, "Decisions and actions").
 
     The four ball actions (0-3) are the learners' choices when they can kick;
     MOVE (4) is the automatic off-ball behaviour (with the ball: a wasted cycle).
@@ -26,7 +31,7 @@ class Action(IntEnum):
 
 
 class Status(IntEnum):
-    """Trial status; ``Status.name`` is the string reported in ``info["status"]``."""
+    """Trial status; ``Status.name`` is the string reported in ``info["status"]`` (docs/hfo.md, "A trial")."""
 
     IN_GAME = 0
     GOAL = 1
@@ -44,64 +49,52 @@ REWARD = {
     Status.OUT_OF_TIME: 0.0,
 }
 
-# --- field -----------------------------------------------------------------
-PITCH_HALF_LENGTH = 52.5          # goal line at x = +52.5
-PITCH_HALF_WIDTH = 34.0           # touch lines at |y| = 34
-FIELD_X_MIN = 0.0                 # the attacking half: x in [0, 52.5]
-GOAL_HALF_WIDTH = 7.01            # posts at (52.5, +-7.01); mouth 14.02 m wide
-GOAL_DEPTH = 2.44
-POST_RADIUS = 0.06
-PENALTY_AREA_X = 36.0             # penalty area: x in [36, 52.5], |y| <= 20.16
-PENALTY_AREA_HALF_WIDTH = 20.16
-GOAL_CENTRE = (52.5, 0.0)
-MAX_R = math.hypot(52.5, 68.0)    # 85.91..., feature normaliser
 
-# --- ball --------------------------------------------------------------------
-BALL_RADIUS = 0.085
-BALL_DECAY = 0.94                 # speed multiplier per cycle
-BALL_SPEED_MAX = 3.0
-BALL_ACCEL_MAX = 2.7              # largest velocity change one kick can give
-BALL_RAND = 0.05                  # server noise on ball motion
+def status_name(status) -> str:
+    """The name of an episode's status, as environments, recordings and result files write it: a
+    :class:`Status` gives its ``name``, a grid core's status string (``"CAPTURED"``, ...) is itself.
+    Anything else raises TypeError."""
+    if isinstance(status, Status):
+        return status.name
+    if isinstance(status, str) and status:
+        return status
+    raise TypeError(f"status must be a Status or a non-empty status string, got {status!r}")
 
-# --- players -----------------------------------------------------------------
-PLAYER_RADIUS = 0.3
-PLAYER_DECAY = 0.4
-PLAYER_SPEED_MAX = 1.05
-PLAYER_ACCEL_MAX = 1.0
-PLAYER_RAND = 0.1                 # server noise on player motion
-KICKABLE_MARGIN = 0.7
-KICKABLE_DISTANCE = PLAYER_RADIUS + KICKABLE_MARGIN + BALL_RADIUS   # 1.085, centre to centre
-KICK_POWER_RATE = 0.027
-KICK_POWER_MAX = 100.0
-KICK_RAND = 0.1                   # server noise on kicks
 
-# --- goalkeeper ----------------------------------------------------------------
-CATCHABLE_AREA = 1.3              # catch reach from the keeper's centre
-CATCH_BAN_CYCLES = 5
+# --- the offense ----------------------------------------------------------------------------
+MIN_ATTACKERS = 1
+MAX_ATTACKERS = 4                 # the attackers a trial may have (HFO: up to 4 against the keeper)
+DEFAULT_ATTACKERS = 3             # the PSAF paper's 3 attackers v the keeper
+BALL_ACTIONS = (Action.SHOOT, Action.PASS_NEAR, Action.PASS_FAR, Action.DRIBBLE)
+N_BALL_ACTIONS = len(BALL_ACTIONS)    # the learners' choices
+N_ACTIONS = len(Action)           # with MOVE: the PettingZoo environment's action space
 
-# --- trial ---------------------------------------------------------------------
-FRAMES_PER_TRIAL = 200
-UNTOUCHED_TIME = 100
-CAPTURE_HOLD_CYCLES = 2           # a defender keeps the ball this long -> CAPTURED_BY_DEFENSE
-RESET_BALL_X = (0.0, 10.5)
-RESET_BALL_Y = (-27.2, 27.2)
-RESET_OFFSETS = ((-1, -1), (-1, 1), (1, 1), (1, -1), (0, 2), (0, -2),
-                 (-2, -2), (-2, 2), (2, 2), (2, -2))
-RESET_SCALE = 10.5
-RESET_CLAMP_X = (-0.1, 52.5)
-RESET_CLAMP_Y = 27.2
+# --- field (rcssserver pitch, goal and penalty area) ----------------------------------------
+PITCH_HALF_LENGTH = _server.PITCH_HALF_LENGTH     # goal line at x = +52.5
+PITCH_HALF_WIDTH = _server.PITCH_HALF_WIDTH       # touch lines at |y| = 34
+GOAL_HALF_WIDTH = _server.GOAL_HALF_WIDTH         # posts at (52.5, +-7.01); mouth 14.02 m wide
+GOAL_DEPTH = _server.GOAL_DEPTH
+POST_RADIUS = _server.GOAL_POST_RADIUS
+PENALTY_AREA_X = _server.PENALTY_AREA_X           # penalty area: x in [36, 52.5], |y| <= 20.16
+PENALTY_AREA_HALF_WIDTH = _server.PENALTY_AREA_HALF_WIDTH
+GOAL_AREA_LENGTH = _server.GOAL_AREA_LENGTH       # goal area: 5.5 m x 18.32 m
+GOAL_AREA_HALF_WIDTH = _server.GOAL_AREA_HALF_WIDTH
+MAX_R = math.hypot(PITCH_HALF_LENGTH, 2.0 * PITCH_HALF_WIDTH)    # 85.91..., the features' normaliser
 
-# --- simulator model choices (not server parameters; see hfo_sim/physics.py) ----
-NET_SEGMENT_RADIUS = 0.02         # thickness (half) of the static goal-net segments
-BALL_MASS = 0.45                  # kg; only the ball/player mass ratio matters for collisions
-PLAYER_MASS = 70.0
-ELASTICITY_BALL = 1.0             # pymunk multiplies the two shapes' elasticities
-ELASTICITY_POST = 0.6             # ball off a post: restitution 0.6
-ELASTICITY_NET = 0.2              # ball into the net: restitution 0.2
-ELASTICITY_PLAYER = 0.1           # ball off a player: restitution 0.1 (rcssserver reverses at -0.1)
-COLLISION_SLOP = 0.005            # m of overlap pymunk tolerates (its default 0.1 is a ball's size)
-SUBSTEP_DISP_BALL_POST = 0.1      # max relative displacement per sub-step, ball v post / net
-SUBSTEP_DISP_BALL_PLAYER = 0.25   # ball v player (radius sum 0.385)
-SUBSTEP_DISP_PLAYER_PLAYER = 0.3  # player v player (radius sum 0.6) and player v net
-MAX_SUBSTEPS = 64
-OFFENSE_ON_BALL_GAP = 0.1         # m between the surfaces of the ball and the player placed behind it
+# --- ball and players -------------------------------------------------------------------------
+BALL_RADIUS = _server.BALL_SIZE
+BALL_DECAY = _server.BALL_DECAY                   # speed multiplier per cycle
+BALL_SPEED_MAX = _server.BALL_SPEED_MAX
+BALL_RAND = _server.BALL_RAND                     # server noise on ball motion
+PLAYER_RADIUS = _server.PLAYER_SIZE
+PLAYER_DECAY = _server.PLAYER_DECAY
+PLAYER_SPEED_MAX = _server.PLAYER_SPEED_MAX
+PLAYER_RAND = _server.PLAYER_RAND                 # server noise on player motion
+KICKABLE_DISTANCE = _server.KICKABLE_AREA         # 1.085, centre to centre
+KICK_POWER_RATE = _server.KICK_POWER_RATE
+KICK_RAND = _server.KICK_RAND                     # server noise on kicks
+CATCHABLE_AREA = _server.CATCHABLE_AREA           # catch reach from the keeper's centre (1.3)
+
+# --- trial ------------------------------------------------------------------------------------
+FRAMES_PER_TRIAL = 200            # the reference experiments' trial limit (cycles)
+UNTOUCHED_TIME = 100              # cycles without an attacker's touch that end a trial

@@ -14,7 +14,7 @@ HFO's own low-level actions are (LARG/HFO ``src/agent.cpp``):
   with 0.25 m tolerance at full power: it turns first when the point is off its body
   direction, then dashes), and once there turn to face the ball.
 - :class:`Kick` ``(x, y, speed)``: kick the ball toward the point at ``speed``
-  m/cycle (0 < speed <= 3.0), in up to 3 kicks (HFO's KICK_TO: ``Body_SmartKick``).
+  m/cycle (0 < speed <= 3.0, the ball's top speed ``BALL_SPEED_MAX``), in up to 3 kicks (HFO's KICK_TO: ``Body_SmartKick``).
   Ignored unless the ball is kickable.
 - :class:`Catch` ``()``: catch toward the ball (the server's 1.2 x 1.0 m catch area,
   aimed along its diagonal: the ball within 1.3 m). Any attempt starts a 5-cycle ban;
@@ -34,6 +34,12 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from hfo_sim.checks import is_int
+from hfo_sim.constants import BALL_SPEED_MAX
+
+#: The dash power range of the server (rcssserver ``minpower`` / ``maxpower``).
+MIN_DASH_POWER, MAX_DASH_POWER = -100.0, 100.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,7 +107,7 @@ def keeper_name(keeper) -> str:
 
 
 def _is_number(v) -> bool:
-    return isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, (bool, np.bool_))
+    return is_int(v) or isinstance(v, (float, np.floating))
 
 
 def check_command(keeper, command) -> Command:
@@ -124,8 +130,9 @@ def check_command(keeper, command) -> Command:
         if not _is_number(v) or not math.isfinite(v):
             raise KeeperError(f"keeper {name!r} returned {command!r}; coordinates, speeds, powers and angles must "
                               "be finite numbers")
-    if isinstance(command, Kick) and not 0.0 < command.speed <= 3.0:
-        raise KeeperError(f"keeper {name!r} kicked at speed {command.speed!r}; allowed: 0 < speed <= 3.0")
-    if isinstance(command, Dash) and not -100.0 <= command.power <= 100.0:
-        raise KeeperError(f"keeper {name!r} dashed with power {command.power!r}; allowed: -100 <= power <= 100")
+    if isinstance(command, Kick) and not 0.0 < command.speed <= BALL_SPEED_MAX:
+        raise KeeperError(f"keeper {name!r} kicked at speed {command.speed!r}; allowed: 0 < speed <= {BALL_SPEED_MAX}")
+    if isinstance(command, Dash) and not MIN_DASH_POWER <= command.power <= MAX_DASH_POWER:
+        raise KeeperError(f"keeper {name!r} dashed with power {command.power!r}; allowed: "
+                          f"{MIN_DASH_POWER:g} <= power <= {MAX_DASH_POWER:g}")
     return command

@@ -1,4 +1,4 @@
-"""The keeper harness (issue 8): goalkeepers against attackers on common seeded trials.
+"""The keeper harness (docs/keepers.md): goalkeepers against attackers on common seeded trials.
 
 ``python -m scripted_keeper.evaluate --keeper K --offense O --episodes N --seed S
 [--attackers 3] [--compare K1 K2 ...] [--record goals] [--frames-per-trial 200]``
@@ -16,12 +16,12 @@
   episodes labelled with keeper, offense, trial and seed). The cycles/s printed then
   include the recording cost.
 
-Common random numbers: trial ``i`` of seed ``S`` draws its start (SPEC section 1) and
+Common random numbers: trial ``i`` of seed ``S`` draws its start (docs/hfo.md, "A trial") and
 the offense's random stream from ``numpy.random.SeedSequence(S, spawn_key=(i,))``,
 the same for every keeper, so keepers compared with ``--compare`` face the same
 starts (and, with deterministic attackers, diverge only where the keepers differ).
 
-Outcomes of a trial (the HFO statuses, SPEC section 1): ``GOAL`` (a goal conceded),
+Outcomes of a trial (the HFO statuses, docs/hfo.md): ``GOAL`` (a goal conceded),
 ``CAPTURED_BY_DEFENSE`` (caught, or held 2 cycles), ``OUT_OF_BOUNDS``, ``OUT_OF_TIME``
 (timeout). Each is reported as a count and a rate with a 95% Wilson score interval
 (Wilson, 1927); the four rates add up to 1. Mean cycles to goal is over the scoring
@@ -53,6 +53,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hfo_sim.checks import check_int
 from hfo_sim.cli import EXIT_FAILED, Parser, UsageError, exit_process, int_at_least, one_line, run_main
 from hfo_sim.constants import Status
 from hfo_sim.stats import wilson_interval
@@ -62,7 +63,7 @@ from scripted_keeper.offense import OffenseError, make_offense
 
 __all__ = ["OUTCOMES", "OUTCOME_LABELS", "trial_seeds", "wilson_interval", "mcnemar_exact", "evaluate_keeper",
            "compare_keepers", "pairwise_goal_tests", "recording_file", "format_results", "format_pairs",
-           "bench_evaluate", "main"]
+           "main"]
 
 #: The four trial outcomes, in table order; their rates add up to 1.
 OUTCOMES = (Status.GOAL, Status.CAPTURED_BY_DEFENSE, Status.OUT_OF_BOUNDS, Status.OUT_OF_TIME)
@@ -99,18 +100,10 @@ def mcnemar_exact(a, b) -> dict:
 
 
 # ----------------------------------------------------------------------------- trials
-def _check_int(name: str, v, lo: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise TypeError(f"{name} must be an int >= {lo}, got {type(v).__name__}")
-    if v < lo:
-        raise ValueError(f"{name} must be an int >= {lo}, got {v}")
-    return int(v)
-
-
 def trial_seeds(seed: int, trial: int) -> tuple[int, int]:
     """(game seed, offense seed) of trial ``trial`` under root ``seed``: the same for every keeper."""
-    seed = _check_int("seed", seed, 0)
-    trial = _check_int("trial", trial, 0)
+    seed = check_int("seed", seed, 0)
+    trial = check_int("trial", trial, 0)
     words = np.random.SeedSequence(seed, spawn_key=(trial,)).generate_state(2)
     return int(words[0]), int(words[1])
 
@@ -166,8 +159,8 @@ def evaluate_keeper(keeper, offense, episodes: int, seed: int, attackers: int | 
     ``elapsed_s`` and ``cycles_per_s`` (wall-clock; the only entries that vary between runs).
     A keeper that raises or returns an invalid command raises KeeperError naming it and the trial.
     """
-    episodes = _check_int("episodes", episodes, 1)
-    seed = _check_int("seed", seed, 0)
+    episodes = check_int("episodes", episodes, 1)
+    seed = check_int("seed", seed, 0)
     off = _resolve_offense(offense, attackers)
     k, label = _resolve_keeper(keeper)
     return _run(k, label, off, episodes, seed, frames_per_trial, untouched_time, noise, recorder)
@@ -233,8 +226,8 @@ def compare_keepers(keepers, offense, episodes: int, seed: int, attackers: int |
         raise ValueError("compare_keepers needs at least one keeper")
     if not (isinstance(alpha, float) and 0.0 < alpha < 1.0):
         raise ValueError(f"alpha must be a float in (0, 1), got {alpha!r}")
-    episodes = _check_int("episodes", episodes, 1)
-    seed = _check_int("seed", seed, 0)
+    episodes = check_int("episodes", episodes, 1)
+    seed = check_int("seed", seed, 0)
     off = _resolve_offense(offense, attackers)
     resolved = [_resolve_keeper(k) for k in keepers]     # every spec loads before any trial runs
     labels = [label for _, label in resolved]
@@ -301,22 +294,6 @@ def format_pairs(pairs, alpha: float = ALPHA) -> str:
         lines.append(f"| {p['a']} | {p['b']} | {p['goals_a']} | {p['goals_b']} | {p['a_only']} | {p['b_only']} | "
                      f"{p['p_value']:.3g} | {'yes' if p['significant'] else 'no'} |")
     return "\n".join(lines)
-
-
-# ----------------------------------------------------------------------------- benchmark
-def bench_evaluate(episodes: int = 300, seed: int = 0) -> dict:
-    """Cycles/s of the harness: the three shipped keepers against 3 ``scripted`` attackers."""
-    out = {"episodes_per_keeper": episodes}
-    total_c, total_t = 0, 0.0
-    for k in ("agent2d", "line", "static"):
-        r = evaluate_keeper(k, "scripted", episodes, seed)
-        out[f"{k}_cycles_per_s"] = round(r["cycles_per_s"])
-        total_c += r["total_cycles"]
-        total_t += r["elapsed_s"]
-    out["cycles"] = total_c
-    out["seconds"] = round(total_t, 3)
-    out["cycles_per_s"] = round(total_c / total_t)
-    return out
 
 
 # ----------------------------------------------------------------------------- CLI

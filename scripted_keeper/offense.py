@@ -1,14 +1,14 @@
-"""The attacking teams the keeper harness plays against (issue 8).
+"""The attacking teams the keeper harness plays against (docs/keepers.md).
 
-An offense chooses the ball action of every attacker at its decision point (SPEC
-section 2: an attacker decides only when it can kick; between decisions the
+An offense chooses the ball action of every attacker at its decision point (docs/hfo.md,
+"Decisions and actions": an attacker decides only when it can kick; between decisions the
 simulator plays the automatic ``MOVE`` behaviour). Two kinds:
 
 - :class:`PolicyOffense`: every attacker plays one of the scripted ball policies of
   :mod:`hfo_sim.policies` (``random``, ``shoot``, ``scripted``), drawing from one
   ``numpy.random.Generator`` that the harness re-seeds for every trial;
 - :class:`TeamOffense`: a team of learners saved by ``python -m hfo_sim.train ...
-  --save-agents PATH`` (:func:`hfo_sim.experiment.team.load_team`, no pickle), playing
+  --save-agents PATH`` (:func:`learners.persistence.load_team`, no pickle), playing
   greedily as in the paper's evaluation episodes (``agent.act(state, explore=False)``,
   ties broken by the learner's ``tie_order``, no learning). The number of attackers is
   the team's.
@@ -18,7 +18,7 @@ Both offer ``name`` (str), ``n_attackers`` (int, 1-4), ``begin_trial(rng)`` and
 :func:`make_offense` builds one from the harness's ``--offense`` argument; bad input
 raises :class:`OffenseError` (a ValueError) naming what was wrong and what is allowed.
 
-Ranges: 1-4 attackers; observations are the six HFO features in [-1, 1] (SPEC section 3);
+Ranges: 1-4 attackers; observations are the six HFO features in [-1, 1] (docs/hfo.md, "The six features");
 actions are ``hfo_sim.constants.Action`` values 0-3 (SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE).
 """
 
@@ -29,14 +29,11 @@ from pathlib import Path
 
 import numpy as np
 
+from hfo_sim.checks import check_int
+from hfo_sim.constants import DEFAULT_ATTACKERS, MAX_ATTACKERS, MIN_ATTACKERS, N_BALL_ACTIONS
 from hfo_sim.policies import POLICIES
 
 __all__ = ["OffenseError", "PolicyOffense", "TeamOffense", "make_offense", "MAX_ATTACKERS", "N_BALL_ACTIONS"]
-
-#: HFO allows 1-4 attackers against the keeper in this simulator (HFOGame's ``offense``).
-MAX_ATTACKERS = 4
-#: SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE: what a learner of the HFO team chooses from.
-N_BALL_ACTIONS = 4
 
 _ALLOWED = f"allowed: {', '.join(sorted(POLICIES))} or the path of a team .npz saved by hfo_sim.train --save-agents"
 
@@ -46,11 +43,7 @@ class OffenseError(ValueError):
 
 
 def _check_attackers(attackers) -> int:
-    if isinstance(attackers, bool) or not isinstance(attackers, (int, np.integer)):
-        raise TypeError(f"attackers must be an int in [1, {MAX_ATTACKERS}], got {type(attackers).__name__}")
-    if not 1 <= attackers <= MAX_ATTACKERS:
-        raise OffenseError(f"attackers must be in [1, {MAX_ATTACKERS}], got {attackers}")
-    return int(attackers)
+    return check_int("attackers", attackers, MIN_ATTACKERS, MAX_ATTACKERS, error=OffenseError)
 
 
 class PolicyOffense:
@@ -58,7 +51,7 @@ class PolicyOffense:
 
     kind = "policy"
 
-    def __init__(self, policy: str, attackers: int = 3):
+    def __init__(self, policy: str, attackers: int = DEFAULT_ATTACKERS):
         if policy not in POLICIES:
             raise OffenseError(f"unknown offense policy {policy!r}; {_ALLOWED}")
         self.name = policy
@@ -114,7 +107,7 @@ class TeamOffense:
 
 def load_team_offense(path) -> TeamOffense:
     """A :class:`TeamOffense` from a team ``.npz``; OffenseError naming the file when it cannot be used."""
-    from hfo_sim.experiment.team import load_team
+    from learners.persistence import load_team
 
     path = Path(path)
     if not path.is_file():
@@ -134,7 +127,7 @@ def load_team_offense(path) -> TeamOffense:
 def make_offense(spec, attackers: int | None = None):
     """The offense for ``spec``: a policy name, a team ``.npz`` path, or an offense object (returned as is).
 
-    attackers: the number of attackers for a policy offense (default 3); for a team it
+    attackers: the number of attackers for a policy offense (default 3, ``DEFAULT_ATTACKERS``); for a team it
     must be None or equal to the team's size.
     """
     if hasattr(spec, "actions") and hasattr(spec, "begin_trial") and hasattr(spec, "n_attackers"):
@@ -142,7 +135,7 @@ def make_offense(spec, attackers: int | None = None):
     elif isinstance(spec, (str, os.PathLike)):
         text = os.fspath(spec)
         if isinstance(spec, str) and text in POLICIES:
-            return PolicyOffense(text, 3 if attackers is None else attackers)
+            return PolicyOffense(text, DEFAULT_ATTACKERS if attackers is None else attackers)
         if not (text.endswith(".npz") or os.sep in text or os.path.exists(text)):
             raise OffenseError(f"unknown offense {text!r}; {_ALLOWED}")
         offense = load_team_offense(text)

@@ -1,4 +1,4 @@
-"""Two plain goalkeepers for comparisons (issue 8): a line keeper and a static keeper.
+"""Two plain goalkeepers for comparisons (docs/keepers.md): a line keeper and a static keeper.
 
 - :class:`LineKeeper` stands on the line from the ball (its current position, no
   prediction) to the goal centre (52.5, 0), where that line crosses x = 49.8, with
@@ -19,8 +19,13 @@ from __future__ import annotations
 from hfo_sim.constants import GOAL_HALF_WIDTH, PITCH_HALF_LENGTH
 from scripted_keeper.base import Catch, KeeperView, Move
 
+#: The keeper's line: x = 49.8 (agent2d's goalie stands there too, docs/keepers.md).
 LINE_X = 49.8
-LINE_MAX_Y = GOAL_HALF_WIDTH - 0.5      # 6.51
+#: How far inside a post the keeper may stand.
+POST_INSET = 0.5
+LINE_MAX_Y = GOAL_HALF_WIDTH - POST_INSET      # 6.51
+#: Below this distance (m) to the goal line the line from the ball is vertical: the keeper mirrors the ball.
+_MIN_DX = 1e-9
 
 _CATCH = Catch()
 
@@ -31,7 +36,7 @@ def line_point(bx: float, by: float) -> tuple[float, float]:
     A ball at or behind x = 49.8 gives y = by (clamped): the keeper mirrors it across the goal.
     """
     dx = PITCH_HALF_LENGTH - bx
-    if bx < LINE_X and dx > 1e-9:
+    if bx < LINE_X and dx > _MIN_DX:
         y = by * (PITCH_HALF_LENGTH - LINE_X) / dx
     else:
         y = by

@@ -172,7 +172,7 @@ def test_make_offense_policies_and_bad_specs(tmp_path):
         make_offense("goalhanger")
     with pytest.raises(OffenseError, match="does not exist"):
         make_offense(str(tmp_path / "team.npz"))
-    with pytest.raises(OffenseError, match=r"attackers must be in \[1, 4\], got 5"):
+    with pytest.raises(OffenseError, match=r"attackers must be an int in \[1, 4\], got 5"):
         make_offense("shoot", 5)
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"not a zip file")
@@ -310,7 +310,7 @@ def test_printed_table_parses_and_matches_the_api(capsys):
     (["--offense", "missing/team.npz"], "offense team file 'missing/team.npz' does not exist"),
     (["--episodes", "0"], "--episodes must be an int >= 1, got 0"),
     (["--seed", "-1"], "--seed must be an int >= 0"),
-    (["--attackers", "5"], "attackers must be in [1, 4], got 5"),
+    (["--attackers", "5"], "attackers must be an int in [1, 4], got 5"),
     (["--frames-per-trial", "0"], "--frames-per-trial must be an int >= 1"),
     (["--record", "everything"], "invalid choice: 'everything'"),
 ])
