@@ -39,7 +39,7 @@ CAPTURED_BY_DEFENSE, -1 OUT_OF_BOUNDS, 0 OUT_OF_TIME; 0 at every other step.
 
 ## Starting State
 
-The HFO trial reset (SPEC section 1): the ball uniform in x in [0, 10.5],
+The HFO trial reset (docs/hfo.md, "A trial"): the ball uniform in x in [0, 10.5],
 y in [-27.2, 27.2], the attackers spread around it, the keeper at the goal
 centre; then MOVE cycles (and the teammates' decisions) run until attacker 0
 can kick. If the trial ends before that (a teammate scores, loses the ball, or
@@ -82,17 +82,16 @@ import numpy as np
 import gymnasium as gym
 from gymnasium import spaces
 
-from hfo_sim.constants import Action, Status
-from hfo_sim.game import HFOGame
+from hfo_sim.constants import FRAMES_PER_TRIAL, N_BALL_ACTIONS, UNTOUCHED_TIME, Status, status_name
+from hfo_sim.features import N_FEATURES
 from hfo_sim.policies import POLICIES
-from hfo_sim.recording import env_recorder
-from scripted_keeper.loading import as_keeper
+
+from .common import MAX_RESET_ATTEMPTS, action_names, as_action, check_render_mode, make_game, recorder_for, \
+    reset_until
 
 __all__ = ["HFOEnv", "MAX_RESET_ATTEMPTS"]
 
-#: reset gives up (RuntimeError) after this many trials that all ended before attacker 0 could kick.
-MAX_RESET_ATTEMPTS = 1000
-_SEED_HIGH = 2 ** 63 - 1
+_BALL_MASK = [True] * N_BALL_ACTIONS
 
 
 class HFOEnv(gym.Env):
@@ -101,26 +100,21 @@ class HFOEnv(gym.Env):
     metadata = {"render_modes": [], "render_fps": 10}
 
     def __init__(self, offense: int = 1, keeper=None, teammate_policy: str = "scripted",
-                 frames_per_trial: int = 200, untouched_time: int = 100, noise: bool = True,
+                 frames_per_trial: int = FRAMES_PER_TRIAL, untouched_time: int = UNTOUCHED_TIME, noise: bool = True,
                  offense_on_ball: bool = False, render_mode: str | None = None, record=None,
                  record_mode: str = "all"):
-        if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
-            raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
         if teammate_policy not in POLICIES:
             raise ValueError(f"teammate_policy must be one of {sorted(POLICIES)}, got {teammate_policy!r}")
-        if render_mode is not None:
-            raise ValueError(f"render_mode must be None (HFOEnv does not render), got {render_mode!r}")
+        check_render_mode(render_mode, "HFOEnv does not render")
         self.render_mode = None
-        self.offense = int(offense)
+        self.game = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+        self.offense = self.game.n_agents
         self.teammate_policy = teammate_policy
         self._policy = POLICIES[teammate_policy]
-        self.game = HFOGame(offense=self.offense, keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
-                            untouched_time=untouched_time, noise=noise,
-                            offense_on_ball=offense_on_ball)
-        self.observation_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
-        self.action_space = spaces.Discrete(4)
+        self.observation_space = spaces.Box(-1.0, 1.0, (N_FEATURES,), np.float64)
+        self.action_space = spaces.Discrete(N_BALL_ACTIONS)
         self._ready = False
-        self._recorder = env_recorder(record, record_mode, {"env": "HFO-v0", "offense": self.offense,
+        self._recorder = recorder_for(record, record_mode, {"env": "HFO-v0", "offense": self.offense,
                                                             "teammate_policy": teammate_policy})
         self._episode = 0
 
@@ -154,25 +148,19 @@ class HFOEnv(gym.Env):
     # -- Gymnasium API -------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        for _ in range(MAX_RESET_ATTEMPTS):
-            if self._recorder is not None:       # a trial skipped below is dropped by the next begin
-                self._recorder.begin_episode(self.game, episode=self._episode)
-            self.game.reset(int(self.np_random.integers(_SEED_HIGH)))
-            self._advance(None)
-            if not self.game.done:
-                self._ready = True
-                return self._obs(), {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
-        raise RuntimeError(f"{MAX_RESET_ATTEMPTS} trials in a row ended before attacker 0 could kick")
+        reset_until(self.game, self.np_random, self._recorder, self._episode, "attacker 0",
+                    play=lambda: self._advance(None))
+        self._ready = True
+        return self._obs(), {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
 
     def step(self, action):
         if not self._ready:
             raise RuntimeError("step() called before reset() or after the episode ended; call reset()")
-        if isinstance(action, np.ndarray) and action.shape == ():
-            action = action.item()
-        if not isinstance(action, (int, np.integer)) or isinstance(action, bool) or not 0 <= action <= 3:
-            raise ValueError(f"action must be a ball action in 0..3 "
-                             f"({', '.join(f'{a.value}={a.name}' for a in list(Action)[:4])}), got {action!r}")
-        reward, cycles = self._advance(int(action))
+        chosen = as_action(action, N_BALL_ACTIONS - 1)
+        if chosen is None:
+            raise ValueError(f"action must be a ball action in 0..{N_BALL_ACTIONS - 1} "
+                             f"({action_names(_BALL_MASK)}), got {action!r}")
+        reward, cycles = self._advance(chosen)
         status = self.game.status
         done = self.game.done
         self._ready = not done
@@ -181,7 +169,7 @@ class HFOEnv(gym.Env):
         if done and self._recorder is not None:
             self._recorder.end_episode(self.game, status)
             self._episode += 1
-        return self._obs(), float(reward), terminated, truncated, {"status": Status(status).name, "cycles": cycles}
+        return self._obs(), float(reward), terminated, truncated, {"status": status_name(status), "cycles": cycles}
 
     def render(self):
         return None
@@ -190,27 +178,3 @@ class HFOEnv(gym.Env):
         """Close the recording, if any (the ``.rrd`` file is complete afterwards)."""
         if self._recorder is not None:
             self._recorder.close()
-
-
-def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
-    """Throughput of HFOEnv with random ball actions (for ``python -m hfo_sim.bench``).
-
-    Returns env steps (decisions) per second, simulated cycles per second and
-    episodes run, over ``n_steps`` steps of ``offense`` attackers (scripted teammates).
-    """
-    import time
-
-    env = HFOEnv(offense=offense)
-    rng = np.random.default_rng(seed)
-    env.reset(seed=seed)
-    cycles = 0
-    episodes = 0
-    t0 = time.perf_counter()
-    for _ in range(n_steps):
-        _, _, term, trunc, info = env.step(int(rng.integers(4)))
-        cycles += info["cycles"]
-        if term or trunc:
-            episodes += 1
-            cycles += env.reset()[1]["cycles"]
-    dt = time.perf_counter() - t0
-    return {"gym_steps_per_s": n_steps / dt, "gym_cycles_per_s": cycles / dt, "gym_episodes": episodes}

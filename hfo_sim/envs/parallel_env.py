@@ -30,6 +30,8 @@ agents ``offense_0 .. offense_{n-1}`` against the goalkeeper.
 
 Keyword arguments go to :class:`HFOGame`: ``keeper`` (an object, or a name or spec such as ``"line"``), ``frames_per_trial`` (200),
 ``untouched_time`` (100), ``noise`` (True), ``offense_on_ball`` (False).
+``state()``: the concatenated observations (features) of every attacker, in ``state_space``
+(``Box(-1, 1, (6 * offense,), float64)``).
 ``record``: a path; every episode (``record_mode="all"``) or only the goals
 (``record_mode="goals"``) is written to that rerun ``.rrd`` file
 (:class:`hfo_sim.recording.EpisodeRecorder`, labels ``env``, ``offense``, ``episode``);
@@ -42,24 +44,20 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from hfo_sim.constants import Action, Status
-from hfo_sim.game import HFOGame
-from hfo_sim.recording import env_recorder
-from scripted_keeper.loading import as_keeper
+from hfo_sim.constants import (BALL_ACTIONS, DEFAULT_ATTACKERS, FRAMES_PER_TRIAL, N_ACTIONS, UNTOUCHED_TIME, Action,
+                               Status)
+from hfo_sim.features import N_FEATURES
+
+from .common import action_names, as_action, check_render_mode, make_game, recorder_for, reset_until
 
 __all__ = ["HFOParallelEnv", "parallel_env", "DECIDER_MASK", "MOVE_MASK"]
 
 #: action mask of an attacker whose decision is due: the four ball actions and MOVE.
-DECIDER_MASK = np.ones(5, dtype=np.int8)
+DECIDER_MASK = np.ones(N_ACTIONS, dtype=np.int8)
 #: action mask of every other attacker: MOVE only.
-MOVE_MASK = np.array([0, 0, 0, 0, 1], dtype=np.int8)
+MOVE_MASK = np.array([0] * len(BALL_ACTIONS) + [1], dtype=np.int8)
 _MOVE = int(Action.MOVE)
-_MAX_RESET_ATTEMPTS = 1000
-_SEED_HIGH = 2 ** 63 - 1
-
-
-def _names(allowed: np.ndarray) -> str:
-    return ", ".join(f"{a.value}={a.name}" for a in Action if allowed[a.value])
+ILLEGAL_ACTIONS = ("raise", "move")
 
 
 class HFOParallelEnv(ParallelEnv):
@@ -67,31 +65,29 @@ class HFOParallelEnv(ParallelEnv):
 
     metadata = {"render_modes": [], "name": "hfo_v0", "is_parallelizable": True}
 
-    def __init__(self, offense: int = 3, keeper=None, frames_per_trial: int = 200, untouched_time: int = 100,
-                 noise: bool = True, offense_on_ball: bool = False, illegal_action: str = "raise",
-                 render_mode: str | None = None, record=None, record_mode: str = "all"):
-        if not isinstance(offense, (int, np.integer)) or isinstance(offense, bool) or not 1 <= offense <= 4:
-            raise ValueError(f"offense must be an int in 1..4, got {offense!r}")
-        if illegal_action not in ("raise", "move"):
+    def __init__(self, offense: int = DEFAULT_ATTACKERS, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL,
+                 untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False,
+                 illegal_action: str = "raise", render_mode: str | None = None, record=None,
+                 record_mode: str = "all"):
+        if illegal_action not in ILLEGAL_ACTIONS:
             raise ValueError(f"illegal_action must be 'raise' or 'move', got {illegal_action!r}")
-        if render_mode is not None:
-            raise ValueError(f"render_mode must be None (no rendering), got {render_mode!r}")
+        check_render_mode(render_mode, "no rendering")
         self.render_mode = None
         self.illegal_action = illegal_action
-        self.game = HFOGame(offense=int(offense), keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
-                            untouched_time=untouched_time, noise=noise,
-                            offense_on_ball=offense_on_ball)
-        self.possible_agents = [f"offense_{i}" for i in range(int(offense))]
+        self.game = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+        n = self.game.n_agents
+        self.possible_agents = [f"offense_{i}" for i in range(n)]
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self.agents = []
-        self._obs_space = spaces.Dict({"observation": spaces.Box(-1.0, 1.0, (6,), np.float64),
-                                       "action_mask": spaces.MultiBinary(5)})
-        self._act_space = spaces.Discrete(5)
+        self._obs_space = spaces.Dict({"observation": spaces.Box(-1.0, 1.0, (N_FEATURES,), np.float64),
+                                       "action_mask": spaces.MultiBinary(N_ACTIONS)})
+        self._act_space = spaces.Discrete(N_ACTIONS)
         self.observation_spaces = {a: self._obs_space for a in self.possible_agents}
         self.action_spaces = {a: self._act_space for a in self.possible_agents}
+        self.state_space = spaces.Box(-1.0, 1.0, (N_FEATURES * n,), np.float64)
         self._rng = np.random.default_rng()
         self._deciders: list[int] = []
-        self._recorder = env_recorder(record, record_mode, {"env": "hfo_v0", "offense": int(offense)})
+        self._recorder = recorder_for(record, record_mode, {"env": "hfo_v0", "offense": n})
         self._episode = 0
 
     def observation_space(self, agent):
@@ -107,17 +103,15 @@ class HFOParallelEnv(ParallelEnv):
                     "action_mask": (DECIDER_MASK if i in deciders else MOVE_MASK).copy()}
                 for i, a in enumerate(self.possible_agents)}
 
+    def state(self) -> np.ndarray:
+        """Global state: the concatenated six features of every attacker (in ``state_space``)."""
+        game = self.game
+        return np.concatenate([game.observation(i) for i in range(game.n_agents)])
+
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
-        for _ in range(_MAX_RESET_ATTEMPTS):
-            if self._recorder is not None:       # a trial skipped below is dropped by the next begin
-                self._recorder.begin_episode(self.game, episode=self._episode)
-            self.game.reset(int(self._rng.integers(_SEED_HIGH)))
-            if not self.game.done:
-                break
-        else:
-            raise RuntimeError(f"{_MAX_RESET_ATTEMPTS} trials in a row ended before any attacker could kick")
+        reset_until(self.game, self._rng, self._recorder, self._episode, "any attacker")
         self.agents = list(self.possible_agents)
         self._deciders = list(self.game.deciders())
         info = {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
@@ -135,7 +129,7 @@ class HFOParallelEnv(ParallelEnv):
         for i in self._deciders:
             agent = self.possible_agents[i]
             if agent not in actions:
-                raise ValueError(f"agent {agent!r} must act now; allowed actions: {_names(DECIDER_MASK)}")
+                raise ValueError(f"agent {agent!r} must act now; allowed actions: {action_names(DECIDER_MASK)}")
             chosen.append(self._check(agent, actions[agent], DECIDER_MASK))
         for agent, act in actions.items():
             if self._index[agent] not in self._deciders:
@@ -159,18 +153,16 @@ class HFOParallelEnv(ParallelEnv):
         return obs, rewards, terminations, truncations, infos
 
     def _check(self, agent: str, act, mask: np.ndarray) -> int:
-        if isinstance(act, np.ndarray) and act.shape == ():
-            act = act.item()
-        if not isinstance(act, (int, np.integer)) or isinstance(act, bool) or not 0 <= act <= 4:
-            raise ValueError(f"action of agent {agent!r} must be an int in 0..4, got {act!r}; "
-                             f"allowed actions: {_names(mask)}")
-        act = int(act)
-        if not mask[act]:
+        a = as_action(act, N_ACTIONS - 1)
+        if a is None:
+            raise ValueError(f"action of agent {agent!r} must be an int in 0..{N_ACTIONS - 1}, got {act!r}; "
+                             f"allowed actions: {action_names(mask)}")
+        if not mask[a]:
             if self.illegal_action == "move":
                 return _MOVE
-            raise ValueError(f"action {act} ({Action(act).name}) of agent {agent!r} is not allowed now; "
-                             f"allowed actions: {_names(mask)}")
-        return act
+            raise ValueError(f"action {a} ({Action(a).name}) of agent {agent!r} is not allowed now; "
+                             f"allowed actions: {action_names(mask)}")
+        return a
 
     def render(self):
         return None
@@ -181,26 +173,6 @@ class HFOParallelEnv(ParallelEnv):
             self._recorder.close()
 
 
-def parallel_env(offense: int = 3, **kwargs) -> HFOParallelEnv:
+def parallel_env(offense: int = DEFAULT_ATTACKERS, **kwargs) -> HFOParallelEnv:
     """A PettingZoo ``ParallelEnv`` of ``offense`` attackers (1-4) against the keeper; kwargs as HFOParallelEnv."""
     return HFOParallelEnv(offense=offense, **kwargs)
-
-
-def benchmark(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
-    """Throughput of the PettingZoo env with masked random actions (for ``python -m hfo_sim.bench``)."""
-    import time
-
-    env = HFOParallelEnv(offense=offense)
-    rng = np.random.default_rng(seed)
-    obs, infos = env.reset(seed=seed)
-    cycles = 0
-    t0 = time.perf_counter()
-    for _ in range(n_steps):
-        actions = {a: (int(rng.integers(4)) if obs[a]["action_mask"][0] else _MOVE) for a in env.agents}
-        obs, _, _, _, infos = env.step(actions)
-        cycles += infos["offense_0"]["cycles"]
-        if not env.agents:
-            obs, infos = env.reset()
-            cycles += infos["offense_0"]["cycles"]
-    dt = time.perf_counter() - t0
-    return {"parallel_steps_per_s": n_steps / dt, "parallel_cycles_per_s": cycles / dt}

@@ -1,10 +1,10 @@
-"""Predator-Prey pursuit on an N x N grid (SPEC section 6; the PSAF paper, section 5.1).
+"""Predator-Prey pursuit on an N x N grid (docs/grid.md; the PSAF paper, section 5.1).
 
 Four predators (the learning agents, indices 0-3) chase one prey.  Cells are
 ``(x, y)`` with ``x, y`` in ``[0, N)``; actions ``Stay=0, Up=1 (y+1), Down=2
 (y-1), Left=3 (x-1), Right=4 (x+1)``.  One step = every agent acts once.
 
-Rules (the choices SPEC leaves open are marked *choice*):
+Rules (the choices the paper leaves open are marked *choice*):
 
 * **Topology.** ``wrap=True`` (default) makes the grid a torus, the classic
   pursuit setting: on a bounded grid a prey in a corner (or on an edge) lacks
@@ -51,20 +51,25 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, cell_index, episode_rng
+from hfo_sim.checks import check_int
+from hfo_sim.envs.grid_env import GridParallelEnv
 
-#: State representation of the paper for this domain (tile coding, 8 tilings of
-#: width 0.5 over the normalised relative coordinates; SPEC section 4).
-REPRESENTATION = {"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5, "low": -1.0, "high": 1.0}
+from .base import ACTION_DELTAS, N_ACTIONS, GridCore, episode_rng
 
 #: Cells per side used by default everywhere (this core, ``parallel_env``, ``hfo_sim.train``): 5, not
-#: SPEC's 10, on which untrained predators never capture, so nothing is learnt
-#: (docs/predator_prey_study.md); ``grid_size=10`` restores SPEC's grid.
+#: 10, on which untrained predators never capture, so nothing is learnt (docs/grid.md,
+#: docs/predator_prey_study.md); ``grid_size=10`` gives the larger grid.
 DEFAULT_SIZE = 5
+#: The smallest grid (cells per side): a prey needs four distinct neighbours.
+MIN_SIZE = 3
 #: The largest grid accepted (cells per side); the core's tables grow with size**2.
 MAX_SIZE = 100
-#: Episode limit in steps (SPEC section 6).
+#: Episode limit in steps (the paper's protocol, docs/protocols.md).
 DEFAULT_MAX_STEPS = 2500
+#: Probability that the prey takes a uniformly random action (the paper, section 5.1).
+DEFAULT_PREY_RANDOM = 0.2
+#: The status of a capture: the episode's success.
+SUCCESS = "CAPTURED"
 N_PREDATORS = 4
 _PREY = N_PREDATORS            # mover index of the prey in the resolution order
 _N_MOVERS = N_PREDATORS + 1
@@ -74,7 +79,7 @@ _N_PERMS = len(_PERMUTATIONS)
 _OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PREDATORS))
 
 
-class PredatorPreyCore(UniformStream):
+class PredatorPreyCore(GridCore):
     """Lean Predator-Prey core (domain contract of ``docs/architecture.md``).
 
     Parameters: ``size`` N in [3, 100] (cells per side, default 5), ``wrap`` (torus,
@@ -84,15 +89,17 @@ class PredatorPreyCore(UniformStream):
     with neither, ``default_rng()``.  ``reset(seed)`` reseeds.
     """
 
+    name = "predator-prey"
+    agent_prefix = "predator"
+    extra_bodies = ("prey",)
+    success_status = SUCCESS
     n_agents = N_PREDATORS
-    n_actions = N_ACTIONS
     obs_dim = 2 * N_PREDATORS
 
     def __init__(self, size: int = DEFAULT_SIZE, wrap: bool = True, max_steps: int = DEFAULT_MAX_STEPS,
-                 prey_random: float = 0.2, rng: np.random.Generator | None = None,
+                 prey_random: float = DEFAULT_PREY_RANDOM, rng: np.random.Generator | None = None,
                  seed: int | None = None):
-        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 3 <= size <= MAX_SIZE:
-            raise ValueError(f"size must be an int in [3, {MAX_SIZE}] (cells per side), got {size!r}")
+        check_int("size", size, MIN_SIZE, MAX_SIZE, type_error=ValueError, note=" (cells per side)")
         if not isinstance(wrap, (bool, np.bool_)):
             raise TypeError(f"wrap must be a bool, got {type(wrap).__name__}")
         rng = episode_rng(max_steps, rng, seed)
@@ -119,7 +126,7 @@ class PredatorPreyCore(UniformStream):
                 elif not (0 <= x < n and 0 <= y < n):
                     x, y = xs[c], ys[c]          # a wall: stay
                 move.append(x + n * y)
-        self._move = move                         # move[c * 5 + a] -> cell
+        self._move = move                         # move[c * N_ACTIONS + a] -> cell
         # Offsets d = b - a in [-(n-1), n-1], indexed by d + n.
         half = n // 2
         if self.wrap:
@@ -131,9 +138,6 @@ class PredatorPreyCore(UniformStream):
         self._rel = [w / n for w in wrapped]      # normalised observation offset
         self._pos = [0] * _N_MOVERS               # cells of predators 0-3, prey at 4
         self._occ = bytearray(n_cells)            # 1 where an agent stands
-        self.done = True
-        self.status = "IN_GAME"
-        self.episode_cycles = 0
 
     # --- randomness -------------------------------------------------------
     # --- episode ----------------------------------------------------------
@@ -149,6 +153,7 @@ class PredatorPreyCore(UniformStream):
                     cells.append(c)
             self._place(cells)
             if not self._captured():
+                self._started()
                 return
 
     def set_positions(self, predators: Sequence[tuple[int, int]], prey: tuple[int, int]) -> None:
@@ -163,9 +168,7 @@ class PredatorPreyCore(UniformStream):
         if len(set(cells)) != _N_MOVERS:
             raise ValueError(f"agents must stand in distinct cells, got predators={list(predators)}, prey={prey}")
         self._place(cells)
-
-    def _cell(self, xy, what: str) -> int:
-        return cell_index(xy, what, self.size)
+        self._started()
 
     def _place(self, cells: list[int]) -> None:
         occ = self._occ
@@ -174,15 +177,16 @@ class PredatorPreyCore(UniformStream):
         self._pos[:] = cells
         for c in cells:
             occ[c] = 1
-        self.done = False
-        self.status = "IN_GAME"
-        self.episode_cycles = 0
 
     def positions(self) -> tuple[list[tuple[int, int]], tuple[int, int]]:
         """Current ``(predator cells, prey cell)`` as ``(x, y)`` pairs."""
         xs, ys = self._xs, self._ys
         cells = [(xs[c], ys[c]) for c in self._pos]
         return cells[:N_PREDATORS], cells[_PREY]
+
+    def cells(self) -> tuple[int, ...]:
+        """Flat cells (``x + size * y``) of the four predators, then the prey."""
+        return tuple(self._pos)
 
     def deciders(self) -> list[int]:
         """All four predators while the episode runs, else empty."""
@@ -207,8 +211,8 @@ class PredatorPreyCore(UniformStream):
     def _captured(self) -> bool:
         p = self._pos[_PREY]
         move, occ = self._move, self._occ
-        b = p * 5
-        for a in (1, 2, 3, 4):
+        b = p * N_ACTIONS
+        for a in range(1, N_ACTIONS):            # the four moves: every neighbouring cell
             c = move[b + a]
             if c == p or not occ[c]:     # a wall (bounded) or an empty cell
                 return False
@@ -228,7 +232,7 @@ class PredatorPreyCore(UniformStream):
         best = -1
         ties = 0
         choice = 0
-        b = p * 5
+        b = p * N_ACTIONS
         for a in range(N_ACTIONS):
             c = move[b + a]
             if a and (c == p or occ[c]):
@@ -252,41 +256,45 @@ class PredatorPreyCore(UniformStream):
         if len(actions) != N_PREDATORS:
             raise ValueError(f"actions must hold one action per predator ({N_PREDATORS}), got {len(actions)}")
         a0, a1, a2, a3 = actions
-        if not (0 <= a0 < 5 and 0 <= a1 < 5 and 0 <= a2 < 5 and 0 <= a3 < 5):
-            raise ValueError(f"actions must be ints in [0, 5) (Stay, Up, Down, Left, Right), got {list(actions)}")
+        na = N_ACTIONS
+        if not (0 <= a0 < na and 0 <= a1 < na and 0 <= a2 < na and 0 <= a3 < na):
+            raise ValueError(f"actions must be ints in [0, {na}) (Stay, Up, Down, Left, Right), got {list(actions)}")
         intent = (a0, a1, a2, a3, self._prey_action())
         order = _PERMUTATIONS[int(self._uniform() * _N_PERMS)]
         pos, move, occ = self._pos, self._move, self._occ
         try:
             for j in order:
                 c = pos[j]
-                t = move[c * 5 + intent[j]]
+                t = move[c * na + intent[j]]
                 if not occ[t]:
                     occ[c] = 0
                     occ[t] = 1
                     pos[j] = t
         except TypeError:
-            raise TypeError(f"actions must be ints in [0, 5), got {list(actions)}") from None
+            raise TypeError(f"actions must be ints in [0, {na}), got {list(actions)}") from None
         self.episode_cycles += 1
         if self._captured():
             self.done = True
-            self.status = "CAPTURED"
-            return 1.0, True, 1
-        if self.episode_cycles >= self.max_steps:
-            self.done = True
-            self.status = "OUT_OF_TIME"
-        return 0.0, self.done, 1
+            self.status = SUCCESS
+            reward = 1.0
+        else:
+            reward = 0.0
+            if self.episode_cycles >= self.max_steps:
+                self.done = True
+                self.status = "OUT_OF_TIME"
+        if self.step_hook is not None:
+            self.step_hook(self, actions, reward)
+        return reward, self.done, 1
 
 
 class PredatorPreyParallelEnv(GridParallelEnv):
     """PettingZoo parallel Predator-Prey; agents ``predator_0`` .. ``predator_3``."""
 
     metadata = {"name": "predator_prey_v0", "render_modes": [], "is_parallelizable": True}
-    agent_prefix = "predator"
 
 
 def parallel_env(grid_size: int = DEFAULT_SIZE, wrap: bool = True, max_steps: int = DEFAULT_MAX_STEPS,
-                 prey_random: float = 0.2, record=None, record_mode: str = "all") -> PredatorPreyParallelEnv:
+                 prey_random: float = DEFAULT_PREY_RANDOM, record=None, record_mode: str = "all") -> PredatorPreyParallelEnv:
     """PettingZoo parallel Predator-Prey environment (see the module docstring) on a ``grid_size`` x
     ``grid_size`` grid (default 5, as ``hfo_sim.train --grid-size``); ``record``: a ``.rrd`` path
     recording every episode (``record_mode="all"``) or the captures (``"goals"``)."""

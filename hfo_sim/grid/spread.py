@@ -1,4 +1,4 @@
-"""Spread on a 6 x 6 grid (SPEC section 6; the PSAF paper, section 5.3, after Ilhan et al. 2019).
+"""Spread on a 6 x 6 grid (docs/grid.md; the PSAF paper, section 5.3, after Ilhan et al. 2019).
 
 Two agents must cover two landmarks at fixed cells.  Cells are ``(x, y)`` with
 ``x, y`` in ``[0, size)``; actions ``Stay=0, Up=1 (y+1), Down=2 (y-1),
@@ -21,8 +21,8 @@ Observation of agent ``i`` (6 values, float64): the relative ``(x, y)`` of the
 other agent, of landmark 1 and of landmark 2, each divided by ``size``; offsets
 lie in ``[-(size-1), size-1]`` so values lie in ``[-5/6, 5/6]`` for the default.
 The rows come from a precomputed read-only table (safe to keep; no per-step
-arithmetic).  ``REPRESENTATION`` turns an observation into a tabular key by
-``round(obs * 6)``, i.e. the integer offsets.
+arithmetic).  The paper's tabular representation (the registry, ``hfo_sim/domains.py``) turns an
+observation into a key by ``round(obs * 6)``, i.e. the integer offsets.
 
 State count: with the landmarks fixed, agent ``i``'s observation is a
 one-to-one function of (own cell, other's cell), so there are at most
@@ -44,19 +44,22 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ACTION_DELTAS, N_ACTIONS, GridParallelEnv, UniformStream, cell_index, episode_rng
+from hfo_sim.checks import check_int
+from hfo_sim.envs.grid_env import GridParallelEnv
 
-#: State representation of the paper for this domain: tabular, key = round(obs * 6).
-REPRESENTATION = {"kind": "tabular", "scale": 6}
+from .base import ACTION_DELTAS, N_ACTIONS, GridCore, episode_rng
 
 N_AGENTS = 2
 DEFAULT_LANDMARKS = ((1, 1), (4, 4))
-DEFAULT_SIZE = 6               # SPEC's Spread grid
-DEFAULT_MAX_STEPS = 20         # SPEC's episode limit in steps
+DEFAULT_SIZE = 6               # the paper's Spread grid
+DEFAULT_MAX_STEPS = 20         # the paper's episode limit in steps
+MIN_SIZE = 2                   # two distinct landmarks need two cells
 MAX_SIZE = 24                  # the observation table has size**4 rows (24: 2.7 M floats)
+#: The status of an episode that covers both landmarks: the episode's success.
+SUCCESS = "COVERED"
 
 
-class SpreadCore(UniformStream):
+class SpreadCore(GridCore):
     """Lean Spread core (domain contract of ``docs/architecture.md``).
 
     Parameters: ``size`` in [2, 24] (cells per side, default 6; the observation
@@ -66,15 +69,16 @@ class SpreadCore(UniformStream):
     ``default_rng(seed)``); with neither, ``default_rng()``.  ``reset(seed)`` reseeds.
     """
 
+    name = "spread"
+    agent_prefix = "agent"
+    success_status = SUCCESS
     n_agents = N_AGENTS
-    n_actions = N_ACTIONS
     obs_dim = 6
 
     def __init__(self, size: int = DEFAULT_SIZE, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
                  max_steps: int = DEFAULT_MAX_STEPS, rng: np.random.Generator | None = None,
                  seed: int | None = None):
-        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or not 2 <= size <= MAX_SIZE:
-            raise ValueError(f"size must be an int in [2, {MAX_SIZE}] (cells per side), got {size!r}")
+        check_int("size", size, MIN_SIZE, MAX_SIZE, type_error=ValueError, note=" (cells per side)")
         rng = episode_rng(max_steps, rng, seed)
         n = int(size)
         self.size = n
@@ -102,7 +106,7 @@ class SpreadCore(UniformStream):
                 if not (0 <= x < n and 0 <= y < n):
                     x, y = x0, y0                 # a wall: stay
                 move.append(x + n * y)
-        self._move = move                          # move[c * 5 + a] -> cell
+        self._move = move                          # move[c * N_ACTIONS + a] -> cell
         me, other = np.divmod(np.arange(n_cells * n_cells), n_cells)
         x, y = me % n, me // n
         table = np.stack([other % n - x, other // n - y,
@@ -110,12 +114,6 @@ class SpreadCore(UniformStream):
         table.flags.writeable = False
         self._table = table                        # row me * n_cells + other
         self._p0 = self._p1 = 0
-        self.done = True
-        self.status = "IN_GAME"
-        self.episode_cycles = 0
-
-    def _cell(self, xy, what: str) -> int:
-        return cell_index(xy, what, self.size)
 
     def _both_covered(self, p0: int, p1: int) -> bool:
         l1, l2 = self._l1, self._l2
@@ -140,14 +138,16 @@ class SpreadCore(UniformStream):
 
     def _start(self, p0: int, p1: int) -> None:
         self._p0, self._p1 = p0, p1
-        self.done = False
-        self.status = "IN_GAME"
-        self.episode_cycles = 0
+        self._started()
 
     def positions(self) -> list[tuple[int, int]]:
         """The two agents' current cells as ``(x, y)``."""
         n = self.size
         return [(self._p0 % n, self._p0 // n), (self._p1 % n, self._p1 // n)]
+
+    def cells(self) -> tuple[int, ...]:
+        """Flat cells (``x + size * y``) of the two agents."""
+        return (self._p0, self._p1)
 
     def deciders(self) -> list[int]:
         """Both agents while the episode runs, else empty."""
@@ -168,33 +168,37 @@ class SpreadCore(UniformStream):
         if len(actions) != N_AGENTS:
             raise ValueError(f"actions must hold one action per agent ({N_AGENTS}), got {len(actions)}")
         a0, a1 = actions
-        if not (0 <= a0 < 5 and 0 <= a1 < 5):
-            raise ValueError(f"actions must be ints in [0, 5) (Stay, Up, Down, Left, Right), got {list(actions)}")
+        na = N_ACTIONS
+        if not (0 <= a0 < na and 0 <= a1 < na):
+            raise ValueError(f"actions must be ints in [0, {na}) (Stay, Up, Down, Left, Right), got {list(actions)}")
         move = self._move
         try:
-            p0 = move[self._p0 * 5 + a0]
-            p1 = move[self._p1 * 5 + a1]
+            p0 = move[self._p0 * na + a0]
+            p1 = move[self._p1 * na + a1]
         except TypeError:
-            raise TypeError(f"actions must be ints in [0, 5), got {list(actions)}") from None
+            raise TypeError(f"actions must be ints in [0, {na}), got {list(actions)}") from None
         self._p0, self._p1 = p0, p1
         l1, l2 = self._l1, self._l2
         covered = (p0 == l1 or p1 == l1) + (p0 == l2 or p1 == l2)
         self.episode_cycles += 1
         if covered == 2:
             self.done = True
-            self.status = "COVERED"
-            return 1.0, True, 1
-        if self.episode_cycles >= self.max_steps:
-            self.done = True
-            self.status = "OUT_OF_TIME"
-        return float(covered - 1), self.done, 1
+            self.status = SUCCESS
+            reward = 1.0
+        else:
+            reward = float(covered - 1)
+            if self.episode_cycles >= self.max_steps:
+                self.done = True
+                self.status = "OUT_OF_TIME"
+        if self.step_hook is not None:
+            self.step_hook(self, actions, reward)
+        return reward, self.done, 1
 
 
 class SpreadParallelEnv(GridParallelEnv):
     """PettingZoo parallel Spread; agents ``agent_0`` and ``agent_1``."""
 
     metadata = {"name": "spread_v0", "render_modes": [], "is_parallelizable": True}
-    agent_prefix = "agent"
 
 
 def parallel_env(grid_size: int = DEFAULT_SIZE, landmarks: Sequence[tuple[int, int]] = DEFAULT_LANDMARKS,
