@@ -1,7 +1,7 @@
 """SARSA(lambda) and Watkins Q(lambda) with accumulating, sparse eligibility traces.
 
-Both follow Sutton & Barto (1998, section 7.5 / 7.6; 2018, section 12.7), as SPEC section 4
-and the PSAF paper use them (alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0.1):
+Both follow Sutton & Barto (1998, section 7.5 / 7.6; 2018, section 12.7), as the PSAF paper
+uses them (docs/learners.md; alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0.1):
 
     delta = r + gamma**k * target - Q(s, a)     (terminal: delta = r - Q(s, a))
     e(s, a) += 1 ;  Q += alpha' * delta * e  for every traced pair ;  e *= gamma**k * lambda
@@ -32,27 +32,31 @@ and the PSAF paper use them (alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
   ``update`` / ``set_q`` (unseen states read as zeros); linear -- ``weights`` (n_features,
   n_actions) float64 (write it only through ``set_q`` / ``update``: Q(s, .) of the last state
   read is cached until the next write).
-* ``save(path)`` / ``load(path)``: see :mod:`learners.persistence`; a loaded agent continues
-  the saved random stream unless given another Generator.
+* ``state_dict()`` / ``from_state_dict(state)``: everything the agent learnt (Q, counters, the
+  random generator's state) with its parameters and representation, as the plain arrays an
+  ``.npz`` holds (the fields are listed in :mod:`learners.persistence`); ``save(path)`` /
+  ``load(path)`` write and read that file.  A restored agent continues the saved random stream
+  unless given another Generator; traces are not kept (it starts as after ``begin_episode()``).
 """
 
 from __future__ import annotations
 
 import math
+import os
 from bisect import bisect_right
 
 import numpy as np
 
-__all__ = ["SarsaLambda", "QLambda", "HFO_REFERENCE_EXPLORE", "HFO_REFERENCE_TIE_ORDER", "DEFAULT_TRACE_THRESHOLD"]
+from .npz import from_json, npz_bytes, pack_keys, read_npz, to_json, unpack_keys
+from .representation import _check_positive_int, make_representation
 
-HFO_REFERENCE_EXPLORE = (1 / 3, 1 / 6, 1 / 6, 1 / 3)
-"""Random-pick probabilities of the reference HFO agent in action order
-SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE (SPEC section 4: SHOOT 1/3, DRIBBLE 1/3, PASS_FAR 1/6, PASS_NEAR 1/6)."""
-
-HFO_REFERENCE_TIE_ORDER = (0, 3, 2, 1)
-"""Evaluation tie order of the reference HFO agent: SHOOT, DRIBBLE, PASS_FAR, PASS_NEAR."""
+__all__ = ["SarsaLambda", "QLambda", "ALGORITHMS", "DEFAULT_TRACE_THRESHOLD", "STATE_FORMAT", "STATE_VERSION",
+           "from_state_dict"]
 
 DEFAULT_TRACE_THRESHOLD = 1e-4
+#: The layout of ``state_dict()`` (and so of a saved agent's ``.npz``), and its version.
+STATE_FORMAT = "hfo_sim.learners.agent"
+STATE_VERSION = 1
 
 
 def _check_unit(name: str, value, low_open: bool) -> float:
@@ -74,11 +78,7 @@ class _TDLambda:
     def __init__(self, n_actions: int, rep, alpha: float = 0.1, gamma: float = 0.9, lam: float = 0.9,
                  epsilon: float = 0.1, explore_probs=None, tie_order=None, rng: np.random.Generator | None = None,
                  trace_threshold: float = DEFAULT_TRACE_THRESHOLD):
-        if isinstance(n_actions, bool) or not isinstance(n_actions, (int, np.integer)):
-            raise TypeError(f"n_actions must be an int >= 1, got {type(n_actions).__name__}")
-        if n_actions < 1:
-            raise ValueError(f"n_actions must be an int >= 1, got {n_actions}")
-        n = int(n_actions)
+        n = _check_positive_int("n_actions", n_actions)
         if not (hasattr(rep, "encode") and hasattr(rep, "n_features") and hasattr(rep, "spec")):
             raise TypeError(f"rep must be a learners representation (Tabular, OneDTiles, TileCoding), got {type(rep).__name__}")
         if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
@@ -351,20 +351,52 @@ class _TDLambda:
                 "explore_probs": self.explore_probs, "tie_order": self.tie_order,
                 "trace_threshold": self.trace_threshold}
 
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """Everything needed to rebuild this agent, as plain arrays (see the module docstring).
+
+        Traces are not included (take it between episodes).
+        """
+        state = {
+            "format": np.array(STATE_FORMAT), "version": np.int64(STATE_VERSION),
+            "algorithm": np.array(self.algorithm), "n_actions": np.int64(self.n_actions),
+            "params": to_json(self.params), "representation": to_json(self.rep.spec),
+            "rng_state": to_json(self.rng.bit_generator.state),
+        }
+        if self.linear:
+            state["weights"] = self.weights.copy()
+        else:
+            keys = list(self.table)
+            state.update({f"q_keys_{k}": v for k, v in pack_keys(keys).items()})
+            state["q_rows"] = np.array([self.table[k] for k in keys],
+                                       dtype=np.float64).reshape(len(keys), self.n_actions)
+        mkeys = list(self._m)
+        state.update({f"m_keys_{k}": v for k, v in pack_keys(mkeys).items()})
+        state["m_rows"] = np.array([self._m[k] for k in mkeys], dtype=np.int64).reshape(len(mkeys), self.n_actions)
+        return state
+
+    @classmethod
+    def from_state_dict(cls, state: dict, rng: np.random.Generator | None = None, where: str = "state"):
+        """Rebuild an agent of this class from :meth:`state_dict` (see :func:`from_state_dict`)."""
+        agent = from_state_dict(state, rng=rng, where=where)
+        if not isinstance(agent, cls):
+            raise ValueError(f"{where} holds a {type(agent).__name__}, not a {cls.__name__}")
+        return agent
+
     def save(self, path) -> str:
-        """Write the agent to an ``.npz`` (allow_pickle=False); returns the path written.
-        Traces are not saved (save between episodes).  See :mod:`learners.persistence`."""
-        from .persistence import save_agent
-        return save_agent(self, path)
+        """Write :meth:`state_dict` to an ``.npz`` (``.npz`` appended when missing; read with
+        allow_pickle=False); returns the path written."""
+        path = os.fspath(path)
+        if not path.endswith(".npz"):
+            path += ".npz"
+        with open(path, "wb") as f:
+            f.write(npz_bytes(self.state_dict()))
+        return path
 
     @classmethod
     def load(cls, path, rng: np.random.Generator | None = None):
         """Load an agent saved by :meth:`save`; it must be of this class."""
-        from .persistence import load_agent
-        agent = load_agent(path, rng=rng)
-        if not isinstance(agent, cls):
-            raise ValueError(f"{path} holds a {type(agent).__name__}, not a {cls.__name__}")
-        return agent
+        path = os.fspath(path)
+        return cls.from_state_dict(read_npz(path, f"{STATE_FORMAT} file"), rng=rng, where=path)
 
 
 class SarsaLambda(_TDLambda):
@@ -379,3 +411,70 @@ class QLambda(_TDLambda):
 
     algorithm = "q_lambda"
     _watkins = True
+
+
+#: The learners by the ``algorithm`` their state names.
+ALGORITHMS = {SarsaLambda.algorithm: SarsaLambda, QLambda.algorithm: QLambda}
+
+
+def _field(state: dict, name: str, where: str):
+    if name not in state:
+        raise ValueError(f"{where}: missing field {name!r} (not a complete {STATE_FORMAT} v{STATE_VERSION} file)")
+    return state[name]
+
+
+def from_state_dict(state: dict, rng: np.random.Generator | None = None, where: str = "state"):
+    """The agent (SarsaLambda or QLambda, by the state's ``algorithm``) that ``state_dict()`` described.
+
+    ``rng=None`` restores the saved bit-generator state (the agent draws exactly what the
+    original would have drawn next); a Generator given replaces it. ``where`` names the source
+    in errors (a file's path). Raises ValueError for a state of another format or version,
+    a missing field or parameters the learners refuse.
+    """
+    fmt = str(_field(state, "format", where))
+    if fmt != STATE_FORMAT:
+        raise ValueError(f"{where}: format {fmt!r} is not {STATE_FORMAT!r}")
+    version = int(_field(state, "version", where))
+    if version != STATE_VERSION:
+        raise ValueError(f"{where}: version {version} is not supported (expected {STATE_VERSION})")
+    algorithm = str(_field(state, "algorithm", where))
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"{where}: algorithm {algorithm!r} is not one of {sorted(ALGORITHMS)}")
+    n_actions = int(_field(state, "n_actions", where))
+    params = from_json(_field(state, "params", where))
+    rep = make_representation(from_json(_field(state, "representation", where)))
+    if rng is None:
+        saved = from_json(_field(state, "rng_state", where))
+        name = saved.get("bit_generator")
+        bitgen_cls = getattr(np.random, str(name), None)
+        if bitgen_cls is None or not isinstance(bitgen_cls, type) or not issubclass(bitgen_cls, np.random.BitGenerator):
+            raise ValueError(f"{where}: unknown bit generator {name!r} in rng_state")
+        bitgen = bitgen_cls()
+        bitgen.state = saved
+        rng = np.random.Generator(bitgen)
+    try:
+        agent = ALGORITHMS[algorithm](n_actions, rep, rng=rng, **params)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: bad saved parameters ({exc})") from None
+    if agent.linear:
+        w = _field(state, "weights", where)
+        if w.shape != agent.weights.shape:
+            raise ValueError(f"{where}: weights shape {w.shape} does not match {agent.weights.shape}")
+        agent.weights[...] = w
+        agent._qc_state = None
+    else:
+        keys = unpack_keys(int(_field(state, "q_keys_kind", where)), _field(state, "q_keys_len", where),
+                           _field(state, "q_keys_data", where))
+        rows = _field(state, "q_rows", where)
+        if rows.shape != (len(keys), n_actions):
+            raise ValueError(f"{where}: q_rows shape {rows.shape} does not match ({len(keys)}, {n_actions})")
+        agent.table.update(zip(keys, rows.tolist()))
+    mkeys = unpack_keys(int(_field(state, "m_keys_kind", where)), _field(state, "m_keys_len", where),
+                        _field(state, "m_keys_data", where))
+    mrows = _field(state, "m_rows", where)
+    if mrows.shape != (len(mkeys), n_actions):
+        raise ValueError(f"{where}: m_rows shape {mrows.shape} does not match ({len(mkeys)}, {n_actions})")
+    for k, row in zip(mkeys, mrows.tolist()):
+        agent._m[k] = row
+        agent._n[k] = sum(row)
+    return agent
