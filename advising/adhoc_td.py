@@ -1,6 +1,6 @@
 """AdhocTD, action advising between simultaneously learning agents
 (Silva et al. 2017, "Simultaneously Learning and Advising in Multiagent
-Reinforcement Learning"; SPEC §5).
+Reinforcement Learning"; docs/advising.md).
 
 At a training decision of agent i in state s:
 
@@ -30,7 +30,8 @@ value NaN), ``used`` when its action was the one executed.
 from __future__ import annotations
 
 import math
-from .base import KIND_ADVICE, KIND_Q_VALUE, Strategy
+
+from .base import KIND_ADVICE, KIND_Q_VALUE, Strategy, p_give
 
 
 class AdhocTD(Strategy):
@@ -46,7 +47,7 @@ class AdhocTD(Strategy):
         spent_give = self._spent_give
         b_give = self.b_give
         rng = self.rng
-        log_give = self._log_give
+        v_b = self.v_b
         kind = self._kind
         events = self.events
         answers = []
@@ -58,9 +59,7 @@ class AdhocTD(Strategy):
             giver = agents[j]
             q = giver.q_values(state).tolist()
             n_j = giver.n_visit(state)
-            spread = max(q) - min(q)
-            p = -math.expm1(-math.sqrt(n_j) * spread * log_give)
-            if rng.random() >= p:
+            if rng.random() >= p_give(n_j, max(q) - min(q), v_b):
                 continue
             a_star = self._greedy(q)
             spent_give[j] += 1

@@ -1,4 +1,4 @@
-"""AdhocTD-Q, the paper's Q-value variant of AdhocTD (SPEC §5).
+"""AdhocTD-Q, the paper's Q-value variant of AdhocTD (docs/advising.md).
 
 Asking and giving as in :mod:`advising.adhoc_td`: agent i asks with
 ``P_ask(s) = (1 + v_a) ** -sqrt(n_visit_i(s))``; each other agent j with gives

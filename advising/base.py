@@ -1,9 +1,9 @@
 """Shared machinery of the advising strategies: budgets, the asking / giving /
 confidence functions, the sharing-event log and the strategy base class.
 
-Formulas (SPEC §5; AdhocTD from Silva et al. 2017, "Simultaneously Learning and
+Formulas (docs/advising.md; AdhocTD from Silva et al. 2017, "Simultaneously Learning and
 Advising in Multiagent Reinforcement Learning"; PSAF from the paper's
-Algorithms 1 and 2):
+Algorithms 1 and 2); the strategies call these functions:
 
 - ``p_ask(n, v_a) = (1 + v_a) ** -sqrt(n)``                       in (0, 1]
 - ``p_give(n, I, v_b) = 1 - (1 + v_b) ** -(sqrt(n) * I)``          in [0, 1)
@@ -13,7 +13,7 @@ Algorithms 1 and 2):
 
 ``n`` is a visit count (``agent.n_visit(state)``, an int >= 0); ``v_a`` and
 ``v_b`` are finite and >= 0 (the paper: HFO 0.5 / 1.5, Predator-Prey 0.2 / 1,
-Spread 1 / 0.5; see :data:`DOMAIN_DEFAULTS`).
+Spread 1 / 0.5; the experiment runner passes each domain's from its registry entry).
 
 Budgets ``b_ask`` and ``b_give`` hold for each agent separately: a non-negative
 int or ``math.inf`` (unlimited). An agent asks only while its spent asks are
@@ -37,15 +37,6 @@ from abc import ABC, abstractmethod
 from numbers import Integral, Real
 
 import numpy as np
-
-#: The paper's v_a / v_b per domain; for HFO also the reference implementation's
-#: extra conditions (ask only after the first finished episode, at most once per
-#: state per episode).
-DOMAIN_DEFAULTS = {
-    "hfo": dict(v_a=0.5, v_b=1.5, ask_after_first_episode=True, ask_once_per_state=True),
-    "predator-prey": dict(v_a=0.2, v_b=1.0, ask_after_first_episode=False, ask_once_per_state=False),
-    "spread": dict(v_a=1.0, v_b=0.5, ask_after_first_episode=False, ask_once_per_state=False),
-}
 
 SELECTIONS = ("random", "confident")
 
@@ -218,9 +209,9 @@ class Strategy(ABC):
     selection : ``"random"`` (default, the paper's Γ) or ``"confident"``; how the
         Q-value sharing strategies pick one of several values shared for the same action.
 
-    Every strategy accepts every option so one option dict (e.g. a
-    :data:`DOMAIN_DEFAULTS` entry) fits all; options that do not apply to a
-    strategy are validated and then ignored.
+    Every strategy accepts every option so one option dict (the runner's, from a
+    domain's registry entry) fits all; options that do not apply to a strategy are
+    validated and then ignored.
 
     Attributes: :attr:`spent_ask`, :attr:`spent_give`, :attr:`asks` (int64
     arrays of shape ``(n_agents,)``, fresh copies) and :attr:`events` (an
@@ -263,8 +254,6 @@ class Strategy(ABC):
         self._spent_give = [0] * self.n_agents
         self._asks = [0] * self.n_agents
         self._asked_states: list[set] = [set() for _ in range(self.n_agents)]
-        self._log_ask = math.log1p(self.v_a)
-        self._log_give = math.log1p(self.v_b)
         # the others of agent i, in increasing index order (the order they answer)
         self._others = [tuple(j for j in range(self.n_agents) if j != i) for i in range(self.n_agents)]
 
@@ -335,8 +324,7 @@ class Strategy(ABC):
             key = state.key
             if key in asked:
                 return False
-        p = math.exp(-math.sqrt(self.agents[i].n_visit(state)) * self._log_ask)
-        if self.rng.random() >= p:
+        if self.rng.random() >= p_ask(self.agents[i].n_visit(state), self.v_a):
             return False
         self._asks[i] += 1
         if self.ask_once_per_state:

@@ -1,4 +1,4 @@
-"""PSAF, the partaker-sharer advising framework (the paper's Algorithms 1 and 2).
+"""PSAF, the partaker-sharer advising framework (the paper's Algorithms 1 and 2; docs/advising.md).
 
 At a training decision of agent i (the *partaker*) in state s:
 
@@ -30,7 +30,7 @@ not change any visit counter. Every shared Q-value is a row of ``events``
 
 from __future__ import annotations
 
-from .base import KIND_Q_VALUE, Strategy
+from .base import KIND_Q_VALUE, Strategy, xi
 
 
 class PSAF(Strategy):
@@ -56,7 +56,7 @@ class PSAF(Strategy):
             q_star = q[a_star]
             r = q_star - min(q)
             m_j = sharer.m_visit(state, a_star)
-            psi = m_j * (r / (r + 1.0))
+            psi = m_j * xi(r)
             m_i = partaker.m_visit(state, a_star)
             if psi > m_i:
                 spent_give[j] += 1

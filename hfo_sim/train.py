@@ -1,9 +1,9 @@
 """``python -m hfo_sim.train``: train teams with an advising method and report how they learn.
 
-Defaults reproduce one run of the paper's protocol for the domain (SPEC section 7):
-HFO 10,000 training episodes with 100 greedy evaluation episodes every 20;
-Predator-Prey 10,000 episodes averaged in blocks of 100; Spread 50,000
-episodes with 100 evaluation episodes every 100. ``--runs`` repeats each
+Defaults reproduce one run of the paper's protocol for the domain, as its registry entry
+(:mod:`hfo_sim.domains`, docs/protocols.md) states it: HFO 10,000 training episodes with 100
+greedy evaluation episodes every 20; Predator-Prey 10,000 episodes averaged in blocks of 100;
+Spread 50,000 episodes with 100 evaluation episodes every 100. ``--runs`` repeats each
 (method, budget) configuration; the runs go to worker processes (``--workers``,
 default all cores, never more than the runs to do) or a Ray cluster (``--backend ray``).
 Results go to ``--out`` (default a new folder under ``runs/``; an existing folder must be
@@ -27,10 +27,9 @@ from pathlib import Path
 
 from .cli import EXIT_FAILED, EXIT_INTERRUPTED, Parser, UsageError, check_output_file, exit_process, int_in_range, \
     one_line, plural, run_main
+from . import domains
 from .experiment import results
-from .experiment.config import (DOMAINS, EPISODE_LIMIT_OPTION, LEARNERS, METHODS, PROTOCOLS, RunConfig, budget_str,
-                                domain_setting, parse_budget)
-from .grid.predator_prey import MAX_SIZE as MAX_GRID_SIZE
+from .experiment.config import DEFAULT_DOMAIN, LEARNERS, METHODS, RunConfig, budget_str, parse_budget, protocol_config
 
 PROG = "hfo_sim.train"
 RECORD_CHOICES = ("none", "goals", "eval", "all")
@@ -40,19 +39,36 @@ MAX_EPISODES = 1_000_000
 MAX_EVAL_EPISODES = 100_000
 MAX_EPISODE_LIMIT = 100_000
 MAX_WORKERS = 256
-MAX_ATTACKERS = 4
 #: Above this many evaluation episodes recorded in a sweep, ``--record goals``/``eval`` warns.
 RECORD_WARN_EPISODES = 10_000
-#: Measured size of one recorded HFO goal episode (about 63 cycles) in the ``.rrd`` file.
-HFO_RECORDED_EPISODE_BYTES = 27_000
 
-#: Flags that define the configurations, by argparse dest (checked against the manifest on --resume).
+#: Flags that define the configurations, by argparse dest (checked against the manifest on --resume),
+#: besides the domains' own settings (:func:`domain_settings`).
 CONFIG_FLAGS = ("domain", "method", "budget", "runs", "seed", "episodes", "eval_every", "eval_episodes", "learner",
                 "alpha", "gamma", "lam", "epsilon", "v_a", "v_b", "explore", "selection", "ask_conditions",
-                "attackers", "grid_size", "max_steps")
-#: Defaults of the configuration flags that do not depend on the domain.
-FLAG_DEFAULTS = {"domain": "hfo", "method": ["psaf"], "budget": [math.inf], "runs": 1, "seed": 0,
-                 "alpha": 0.1, "gamma": 0.9, "lam": 0.9, "epsilon": 0.1, "selection": "random"}
+                "max_steps")
+#: Defaults of the configuration flags that come from no domain's protocol.
+FLAG_DEFAULTS = {"domain": DEFAULT_DOMAIN, "method": [METHODS[0]], "budget": [math.inf], "runs": 1, "seed": 0,
+                 "selection": "random"}
+
+
+def domain_settings() -> dict:
+    """The domains' own command-line settings by argparse dest: ``{dest: (Setting, [domain names])}``."""
+    out: dict = {}
+    for name in domains.names():
+        for s in domains.get(name).settings:
+            out.setdefault(s.dest, (s, []))[1].append(name)
+    return out
+
+
+def config_flags() -> tuple:
+    """Every flag that defines the configurations (:data:`CONFIG_FLAGS` and the domains' settings)."""
+    return CONFIG_FLAGS + tuple(domain_settings())
+
+
+def _per_domain(what) -> str:
+    """``"HFO 10000, Predator-Prey 10000, Spread 50000"``: a protocol value of every domain, for --help."""
+    return ", ".join(f"{d.label} {what(d)}" for d in map(domains.get, domains.names()))
 
 
 def _unit_float(name, low_open=False):
@@ -94,23 +110,28 @@ def _renamed_offense(text):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    names = domains.names()
+    labels = [domains.get(n).label for n in names]
+    blocks = [domains.get(n).label for n in names if domains.get(n).allows_block_evaluation()]
     p = Parser(prog=f"python -m {PROG}",
                description="Train teams of SARSA(λ)/Q(λ) learners with an advising method (PSAF, AdhocTD, "
-                           "AdhocTD-Q, Multi-IQL) on HFO, Predator-Prey or Spread, and report the learning curves.")
+                           f"AdhocTD-Q, Multi-IQL) on {', '.join(labels[:-1])} or {labels[-1]}, and report the "
+                           "learning curves.")
     p.add_argument("--method", nargs="+", choices=METHODS, default=None, metavar="METHOD",
-                   help=f"advising method(s), several allowed: {', '.join(METHODS)} (default: psaf)")
-    p.add_argument("--domain", choices=DOMAINS, default=None, help="domain (default: hfo)")
+                   help=f"advising method(s), several allowed: {', '.join(METHODS)} (default: {METHODS[0]})")
+    p.add_argument("--domain", choices=names, default=None, help=f"domain (default: {DEFAULT_DOMAIN})")
     p.add_argument("--budget", nargs="+", type=_budget, default=None, metavar="B",
                    help="b_ask = b_give per agent, non-negative integers or 'inf', several allowed (default: inf)")
     p.add_argument("--episodes", type=int_in_range("--episodes", 1, MAX_EPISODES), default=None,
-                   help=f"training episodes per run, 1 to {MAX_EPISODES:,} (default: the paper's, HFO 10000, "
-                        "Predator-Prey 10000, Spread 50000)")
+                   help=f"training episodes per run, 1 to {MAX_EPISODES:,} (default: the paper's, "
+                        f"{_per_domain(lambda d: d.protocol.episodes)})")
     p.add_argument("--eval-every", type=int_in_range("--eval-every", 1, MAX_EPISODES), default=None,
-                   help="training episodes between evaluations, at most --episodes (default: HFO 20, "
-                        "Predator-Prey 100, Spread 100)")
+                   help="training episodes between evaluations, at most --episodes (default: "
+                        f"{_per_domain(lambda d: d.protocol.eval_every)})")
     p.add_argument("--eval-episodes", type=int_in_range("--eval-episodes", 0, MAX_EVAL_EPISODES), default=None,
-                   help=f"greedy evaluation episodes per evaluation, 0 to {MAX_EVAL_EPISODES:,}; 0 (Predator-Prey "
-                        "only) averages the training episodes instead (default: HFO 100, Predator-Prey 0, Spread 100)")
+                   help=f"greedy evaluation episodes per evaluation, 0 to {MAX_EVAL_EPISODES:,}; 0 ({', '.join(blocks)} "
+                        "only) averages the training episodes instead (default: "
+                        f"{_per_domain(lambda d: d.protocol.eval_episodes)})")
     p.add_argument("--runs", type=int_in_range("--runs", 1, MAX_RUNS), default=None,
                    help=f"independent runs per configuration, 1 to {MAX_RUNS:,} (default: 1)")
     p.add_argument("--seed", type=int_in_range("--seed", 0), default=None,
@@ -127,34 +148,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", type=Path, default=None, metavar="DIR",
                    help="finish the interrupted sweep in DIR from its manifest, without redoing finished runs; "
                         "configuration flags may be left out, those given must agree with it")
-    p.add_argument("--learner", choices=LEARNERS, default=None,
-                   help="sarsa: SARSA(λ); q: Watkins Q(λ) (default: the paper's, HFO and Spread sarsa, Predator-Prey q)")
+    learning = domains.get(DEFAULT_DOMAIN).learning
+    p.add_argument("--learner", choices=tuple(LEARNERS), default=None,
+                   help="sarsa: SARSA(λ); q: Watkins Q(λ) (default: the paper's, "
+                        f"{_per_domain(lambda d: d.learner)})")
     p.add_argument("--alpha", type=_unit_float("--alpha", low_open=True), default=None,
-                   help="learning rate α in (0, 1] (default: 0.1)")
-    p.add_argument("--gamma", type=_unit_float("--gamma"), default=None, help="discount γ in [0, 1] (default: 0.9)")
-    p.add_argument("--lam", type=_unit_float("--lam"), default=None, help="trace decay λ in [0, 1] (default: 0.9)")
+                   help=f"learning rate α in (0, 1] (default: {learning['alpha']})")
+    p.add_argument("--gamma", type=_unit_float("--gamma"), default=None,
+                   help=f"discount γ in [0, 1] (default: {learning['gamma']})")
+    p.add_argument("--lam", type=_unit_float("--lam"), default=None,
+                   help=f"trace decay λ in [0, 1] (default: {learning['lam']})")
     p.add_argument("--epsilon", type=_unit_float("--epsilon"), default=None,
-                   help="exploration ε in [0, 1] (default: 0.1)")
+                   help=f"exploration ε in [0, 1] (default: {learning['epsilon']})")
     p.add_argument("--v-a", type=_positive_float("--v-a"), default=None,
-                   help="asking parameter v_a of P_ask (default: HFO 0.5, Predator-Prey 0.2, Spread 1.0)")
+                   help=f"asking parameter v_a of P_ask (default: {_per_domain(lambda d: d.v_a)})")
     p.add_argument("--v-b", type=_positive_float("--v-b"), default=None,
-                   help="giving parameter v_b of P_give (default: HFO 1.5, Predator-Prey 1.0, Spread 0.5)")
-    p.add_argument("--explore", choices=("uniform", "reference"), default=None,
-                   help="exploratory pick: uniform, or HFO's reference SHOOT/DRIBBLE 1/3, passes 1/6 (default: HFO reference)")
+                   help=f"giving parameter v_b of P_give (default: {_per_domain(lambda d: d.v_b)})")
+    explores = tuple(dict.fromkeys(e for n in names for e in domains.get(n).explore_probs))
+    p.add_argument("--explore", choices=explores, default=None,
+                   help="exploratory pick: uniform, or HFO's reference SHOOT/DRIBBLE 1/3, passes 1/6 (default: "
+                        f"{_per_domain(lambda d: d.explore)})")
     p.add_argument("--selection", choices=("random", "confident"), default=None,
                    help="PSAF's Γ when several sharers send a value for one action (default: random, as in the paper)")
     p.add_argument("--ask-conditions", choices=("reference", "none"), default=None,
                    help="reference: ask only after the first finished episode and once per state per episode, as the "
-                        "reference HFO implementation does; none: ask at every decision (default: HFO reference, grids none)")
-    p.add_argument("--attackers", type=int_in_range("--attackers", 1, MAX_ATTACKERS), default=None,
-                   help=f"HFO: attackers against the keeper, 1 to {MAX_ATTACKERS} (default: 3)")
+                        "reference HFO implementation does; none: ask at every decision (default: "
+                        f"{_per_domain(lambda d: d.ask_conditions)})")
+    for dest, (setting, _) in domain_settings().items():
+        p.add_argument(setting.flag, type=int_in_range(setting.flag, setting.low, setting.high), default=None,
+                       help=setting.help)
     p.add_argument("--offense", type=_renamed_offense, default=None, help=argparse.SUPPRESS)
-    p.add_argument("--grid-size", type=int_in_range("--grid-size", 3, MAX_GRID_SIZE), default=None,
-                   help=f"Predator-Prey: N of the N x N torus, 3 to {MAX_GRID_SIZE} (default: 5; SPEC's 10 gives the "
-                        "learners no capture to learn from)")
     p.add_argument("--max-steps", type=int_in_range("--max-steps", 1, MAX_EPISODE_LIMIT), default=None,
-                   help=f"episode limit, 1 to {MAX_EPISODE_LIMIT:,}: HFO frames_per_trial in cycles (default 200), "
-                        "Predator-Prey steps (default 2500), Spread steps (default 20)")
+                   help=f"episode limit, 1 to {MAX_EPISODE_LIMIT:,}: the option "
+                        + ", ".join(f"{d.label} {d.episode_limit} (default {d.defaults[d.episode_limit]})"
+                                    for d in map(domains.get, names)))
     p.add_argument("--record", choices=RECORD_CHOICES, default="none",
                    help="write rerun recordings (.rrd) of none, goal episodes, evaluation episodes or all episodes "
                         "to RESULTS_DIR/recordings/ (default: none)")
@@ -181,39 +208,36 @@ def _value(args, dest: str):
 def configs_from_args(args) -> list[RunConfig]:
     """The configurations of a new sweep (every method x budget); UsageError for flags that do not fit."""
     domain = _value(args, "domain")
-    proto = PROTOCOLS[domain]
+    spec = domains.get(domain)
+    proto = spec.protocol
     methods = _value(args, "method")
     budgets = _value(args, "budget")
-    episodes = args.episodes or proto["episodes"]
-    eval_every = args.eval_every or proto["eval_every"]
-    eval_episodes = proto["eval_episodes"] if args.eval_episodes is None else args.eval_episodes
+    episodes = args.episodes or proto.episodes
+    eval_every = args.eval_every or proto.eval_every
+    eval_episodes = proto.eval_episodes if args.eval_episodes is None else args.eval_episodes
     if eval_every > episodes:
         raise UsageError(f"--eval-every {eval_every} is larger than --episodes {episodes}; it must be at most --episodes")
-    if domain != "predator-prey" and eval_episodes == 0:
-        raise UsageError(f"--eval-episodes 0 is only allowed for predator-prey; {domain} needs evaluation episodes "
-                         f"(1 to {MAX_EVAL_EPISODES:,})")
-    conditions = args.ask_conditions or ("reference" if domain == "hfo" else "none")
-    options = dict(proto.get("domain_options", {}))
-    if args.attackers is not None:
-        if domain != "hfo":
-            raise UsageError("--attackers applies to --domain hfo only")
-        options["offense"] = args.attackers
-    if args.grid_size is not None:
-        if domain != "predator-prey":
-            raise UsageError("--grid-size applies to --domain predator-prey only")
-        options["size"] = args.grid_size
+    if eval_episodes == 0 and not spec.allows_block_evaluation():
+        allowed = [n for n in domains.names() if domains.get(n).allows_block_evaluation()]
+        raise UsageError(f"--eval-episodes 0 is only allowed for {', '.join(allowed) or 'no domain'}; {domain} needs "
+                         f"evaluation episodes (1 to {MAX_EVAL_EPISODES:,})")
+    conditions = args.ask_conditions or spec.ask_conditions
+    options = {}
+    for dest, (setting, owners) in domain_settings().items():
+        if getattr(args, dest) is not None:
+            if domain not in owners:
+                raise UsageError(f"{setting.flag} applies to --domain {' or '.join(owners)} only")
+            options[setting.option] = getattr(args, dest)
     if args.max_steps is not None:
-        options[EPISODE_LIMIT_OPTION[domain]] = args.max_steps
+        options[spec.episode_limit] = args.max_steps
     if len(set(methods)) != len(methods) or len(set(map(budget_str, budgets))) != len(budgets):
         raise UsageError("each --method and --budget may be given once")
-    return [RunConfig(domain=domain, method=m, budget=b, episodes=episodes, eval_every=eval_every,
-                      eval_episodes=eval_episodes, learner=args.learner or proto["learner"],
-                      alpha=_value(args, "alpha"), gamma=_value(args, "gamma"), lam=_value(args, "lam"),
-                      epsilon=_value(args, "epsilon"), v_a=args.v_a or proto["v_a"], v_b=args.v_b or proto["v_b"],
-                      explore=args.explore or proto["explore"], selection=_value(args, "selection"),
-                      ask_after_first_episode=conditions == "reference",
-                      ask_once_per_state=conditions == "reference",
-                      domain_options=tuple(sorted(options.items())))
+    given = {k: getattr(args, k) for k in ("learner", "alpha", "gamma", "lam", "epsilon", "v_a", "v_b", "explore")
+             if getattr(args, k) is not None}
+    return [protocol_config(domain, method=m, budget=b, episodes=episodes, eval_every=eval_every,
+                            eval_episodes=eval_episodes, selection=_value(args, "selection"),
+                            ask_after_first_episode=conditions == "reference",
+                            ask_once_per_state=conditions == "reference", domain_options=options, **given)
             for m in methods for b in budgets]
 
 
@@ -237,7 +261,7 @@ def manifest_plan(root: Path, manifest: dict) -> tuple[list[RunConfig], int, int
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise UsageError(f"{where}: not a manifest of hfo_sim.train ({type(exc).__name__}: {one_line(exc)})") from None
     if not configs or not isinstance(runs, int) or runs < 1 or not isinstance(seed, int) or seed < 0 \
-            or any(c.domain not in DOMAINS for c in configs):
+            or any(c.domain not in domains.names() for c in configs):
         raise UsageError(f"{where}: not a manifest of hfo_sim.train (no configurations, or bad runs, seed or domain)")
     return configs, runs, seed
 
@@ -246,6 +270,8 @@ def stored_flags(configs: list[RunConfig], runs: int, seed: int) -> dict:
     """What each configuration flag was in the sweep of ``configs`` (domain settings with their defaults)."""
     c = configs[0]
     d, opts = c.domain, c.domain_options
+    spec = domains.get(d)
+    own = {s.dest: spec.setting(opts, s.option) for s in spec.settings}
     return {
         "domain": d, "method": list(dict.fromkeys(x.method for x in configs)),
         "budget": list(dict.fromkeys(x.budget for x in configs)), "runs": runs, "seed": seed,
@@ -253,9 +279,8 @@ def stored_flags(configs: list[RunConfig], runs: int, seed: int) -> dict:
         "alpha": c.alpha, "gamma": c.gamma, "lam": c.lam, "epsilon": c.epsilon, "v_a": c.v_a, "v_b": c.v_b,
         "explore": c.explore, "selection": c.selection,
         "ask_conditions": "reference" if c.ask_after_first_episode else "none",
-        "attackers": domain_setting(d, opts, "offense") if d == "hfo" else None,
-        "grid_size": domain_setting(d, opts, "size") if d == "predator-prey" else None,
-        "max_steps": domain_setting(d, opts, EPISODE_LIMIT_OPTION[d]),
+        "max_steps": spec.setting(opts, spec.episode_limit),
+        **{dest: own.get(dest) for dest in domain_settings()},
     }
 
 
@@ -279,7 +304,7 @@ def check_resume_flags(args, stored: dict, root: Path) -> None:
     """UsageError listing every configuration flag given that disagrees with the sweep in ``root``
     (methods and budgets are compared as sets)."""
     wrong = [f"{_flag(d)} {_shown(d, getattr(args, d))} (the folder's: {_shown(d, stored[d])})"
-             for d in CONFIG_FLAGS
+             for d in config_flags()
              if getattr(args, d) is not None and _comparable(d, getattr(args, d)) != _comparable(d, stored[d])]
     if wrong:
         raise UsageError(f"--resume {root}: the folder holds another configuration: {'; '.join(wrong)}; "
@@ -361,8 +386,9 @@ def _warn_recording_size(args, configs, runs) -> None:
     n = recorded_evaluations(configs, runs, _record_evals(args))
     if n <= RECORD_WARN_EPISODES:
         return
-    size = (f" (HFO: about {n * HFO_RECORDED_EPISODE_BYTES / 1e6:,.0f} MB if they all were)"
-            if configs[0].domain == "hfo" else "")
+    spec = domains.get(configs[0].domain)
+    size = (f" ({spec.label}: about {n * spec.recorded_episode_bytes / 1e6:,.0f} MB if they all were)"
+            if spec.recorded_episode_bytes else "")
     print(f"{PROG}: warning: --record {args.record} may record up to {n:,} evaluation episodes{size}; "
           "--record-evals N records every N-th evaluation only, --record-evals 0 only training episodes",
           file=sys.stderr)
@@ -416,7 +442,7 @@ def _run(args, root: Path, configs: list[RunConfig], runs: int, seed: int) -> in
     print(f"{PROG}: {plural(len(configs), 'configuration')} x {plural(runs, 'run')}{to_do} on {domain}, "
           f"{configs[0].episodes:,} episodes each, {plural(workers, 'worker')}; results in {root}", flush=True)
     outcomes = sweep.run_sweep(tasks, root, workers, backend=args.backend, address=args.address,
-                               metric=PROTOCOLS[domain]["metric"], quiet=args.quiet, record=args.record,
+                               metric=domains.get(domain).primary_metric, quiet=args.quiet, record=args.record,
                                save_agents=args.save_agents, record_evals=_record_evals(args))
     failed = [o for o in outcomes if not o.ok]
     if args.record != "none":

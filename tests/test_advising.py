@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import advising
-from advising import DOMAIN_DEFAULTS, make_strategy, p_ask, p_give, xi
+from advising import make_strategy, p_ask, p_give, xi
 
 N_ACTIONS = 4
 EXPLORE_ACTION = 3  # what FakeAgent.act returns, so the ε-greedy path is visible
@@ -101,15 +101,6 @@ def test_xi_is_zero_for_flat_rows_and_tends_to_one():
     assert xi(3.0) == 0.75
     assert 1.0 - xi(1e6) < 2e-6
     assert xi(1e6) < 1.0
-
-
-def test_domain_defaults_hold_the_papers_values():
-    assert DOMAIN_DEFAULTS["hfo"] == dict(v_a=0.5, v_b=1.5, ask_after_first_episode=True, ask_once_per_state=True)
-    assert DOMAIN_DEFAULTS["predator-prey"]["v_a"] == 0.2 and DOMAIN_DEFAULTS["predator-prey"]["v_b"] == 1.0
-    assert DOMAIN_DEFAULTS["spread"]["v_a"] == 1.0 and DOMAIN_DEFAULTS["spread"]["v_b"] == 0.5
-    for name in advising.STRATEGIES:
-        for opts in DOMAIN_DEFAULTS.values():
-            make_strategy(name, [FakeAgent(), FakeAgent()], math.inf, math.inf, rng(), **opts)
 
 
 # --------------------------------------------------------------------------- PSAF

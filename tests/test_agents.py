@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from learners import (HFO_REFERENCE_EXPLORE, HFO_REFERENCE_TIE_ORDER, OneDTiles, QLambda, SarsaLambda, Tabular,
-                      TileCoding, load_agent)
+from hfo_sim.domains import HFO_REFERENCE_EXPLORE, HFO_REFERENCE_TIE_ORDER
+from learners import OneDTiles, QLambda, SarsaLambda, Tabular, TileCoding, load_agent
 
 TAB = Tabular()
 

@@ -343,10 +343,11 @@ def test_gym_out_of_time_is_a_truncation():
 # --- hardening: grid defaults and keywords, record= on every env, keeper names ---------------------------
 
 def test_grid_envs_share_the_train_default_and_take_grid_size():
-    from hfo_sim.experiment.config import PROTOCOLS
+    from hfo_sim import domains
     from hfo_sim.grid import predator_prey, spread
 
-    assert predator_prey.parallel_env().core.size == dict(PROTOCOLS["predator-prey"]["domain_options"])["size"] == 5
+    protocol = domains.get("predator-prey").protocol
+    assert predator_prey.parallel_env().core.size == protocol.domain_options["size"] == 5
     assert predator_prey.PredatorPreyCore().size == 5
     assert predator_prey.parallel_env(grid_size=7).core.size == 7
     assert spread.parallel_env(grid_size=4, landmarks=((0, 0), (3, 3))).core.size == 4

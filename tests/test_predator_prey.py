@@ -8,7 +8,10 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 from hfo_sim.grid import DOWN, LEFT, RIGHT, STAY, UP
 from hfo_sim.grid import predator_prey as pp
-from hfo_sim.grid.predator_prey import REPRESENTATION, PredatorPreyCore
+from hfo_sim.domains import representation_spec
+from hfo_sim.grid.predator_prey import PredatorPreyCore
+
+REPRESENTATION = representation_spec("predator-prey")
 
 STAY4 = [STAY] * 4
 FAR = [(7, 7), (8, 8)]          # two predators parked away from the action (10 x 10)
@@ -324,8 +327,7 @@ def test_bad_input_is_rejected_with_clear_errors():
         core.reset(seed=1.5)
 
 
-def test_representation_spec_and_tile_coding_accepts_observations():
-    assert REPRESENTATION == {"kind": "tile_coding", "n_tilings": 8, "tile_width": 0.5, "low": -1.0, "high": 1.0}
+def test_the_registry_representation_tile_codes_observations():
     import learners.representation as lr
 
     rep = lr.make_representation(REPRESENTATION, n_dims=PredatorPreyCore.obs_dim)

@@ -8,7 +8,10 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 from hfo_sim.grid import DOWN, LEFT, RIGHT, STAY, UP
 from hfo_sim.grid import spread as sp
-from hfo_sim.grid.spread import DEFAULT_LANDMARKS, REPRESENTATION, SpreadCore
+from hfo_sim.domains import representation_spec
+from hfo_sim.grid.spread import DEFAULT_LANDMARKS, SpreadCore
+
+REPRESENTATION = representation_spec("spread")
 
 
 def test_defaults():
@@ -124,8 +127,7 @@ def test_random_walk_reaches_1294_states_close_to_the_papers_1230():
     assert not keys & terminal
 
 
-def test_tabular_representation_key():
-    assert REPRESENTATION == {"kind": "tabular", "scale": 6}
+def test_tabular_representation_key_is_the_integer_offsets():
     import learners.representation as lr
 
     rep = lr.make_representation(REPRESENTATION)

@@ -1,10 +1,10 @@
-"""Experiment configurations and the paper's protocol defaults per domain.
+"""Experiment configurations: what one run depends on except its seed.
 
-A :class:`RunConfig` is everything one run depends on except its seed: the
-domain, the advising method, the budget (``b_ask = b_give``), the protocol
-(training episodes, evaluation period and size) and the learner and advising
-parameters. ``PROTOCOLS`` holds the paper's defaults (SPEC section 7 and the
-PSAF paper's experiment sections); the CLI starts from them.
+A :class:`RunConfig` is the domain, the advising method, the budget (``b_ask = b_give``), the
+protocol (training episodes, evaluation period and size) and the learner and advising
+parameters. :func:`protocol_config` fills one from the domain's registry entry
+(:mod:`hfo_sim.domains`, docs/protocols.md), which holds every default; ``hfo_sim.train``
+starts from it.
 """
 
 from __future__ import annotations
@@ -15,62 +15,16 @@ import math
 import zlib
 from dataclasses import dataclass, field
 
-from hfo_sim.grid import predator_prey, spread
+from advising import STRATEGIES
+from hfo_sim import domains
 
-METHODS = ("psaf", "adhoctd", "adhoctd-q", "multi-iql")
-DOMAINS = ("hfo", "predator-prey", "spread")
-LEARNERS = ("sarsa", "q")
-
-#: Per domain: the paper's protocol and learner. ``metric`` is the evaluation
-#: metric the curves and AUCs use; ``eval_episodes = 0`` means the metric is
-#: averaged over blocks of ``eval_every`` training episodes (Predator-Prey).
-#: ``domain_options`` are the protocol's domain settings. Predator-Prey runs on a
-#: 5 x 5 torus, not SPEC's 10 x 10 (the paper does not state N): on 10 x 10 untrained
-#: predators never capture the fleeing prey (0 of 60 episodes), so Q(λ) never sees a
-#: reward; on 5 x 5 they do, and learn (docs/predator_prey_study.md).
-PROTOCOLS: dict[str, dict] = {
-    "hfo": dict(episodes=10_000, eval_every=20, eval_episodes=100, runs=50,
-                budgets=(math.inf, 150, 50), learner="sarsa", metric="gp",
-                metrics=("gp", "tg"), v_a=0.5, v_b=1.5, explore="reference"),
-    "predator-prey": dict(episodes=10_000, eval_every=100, eval_episodes=0, runs=100,
-                          budgets=(math.inf, 2500, 1800), learner="q", metric="tg",
-                          metrics=("tg",), v_a=0.2, v_b=1.0, explore="uniform",
-                          domain_options={"size": predator_prey.DEFAULT_SIZE}),
-    "spread": dict(episodes=50_000, eval_every=100, eval_episodes=100, runs=1000,
-                   budgets=(math.inf, 3000, 1500), learner="sarsa", metric="ars",
-                   metrics=("ars",), v_a=1.0, v_b=0.5, explore="uniform"),
-}
-
-#: Whether a larger value of the metric is better (for the report's wording).
-HIGHER_IS_BETTER = {"gp": True, "tg": False, "ars": True}
-
-#: Per domain, the settings a run uses when its ``domain_options`` do not name them (the domain
-#: cores' defaults). ``hfo_sim.train`` stores an option only when it differs from these (or the
-#: protocol names it), so ``--attackers 3`` and no flag are one configuration with one seed.
-DOMAIN_DEFAULTS: dict[str, dict] = {
-    "hfo": {"offense": 3, "frames_per_trial": 200},
-    "predator-prey": {"size": predator_prey.DEFAULT_SIZE, "max_steps": predator_prey.DEFAULT_MAX_STEPS},
-    "spread": {"max_steps": spread.DEFAULT_MAX_STEPS},
-}
-#: The option holding each domain's episode limit (HFO in cycles, the grids in steps).
-EPISODE_LIMIT_OPTION = {"hfo": "frames_per_trial", "predator-prey": "max_steps", "spread": "max_steps"}
-
-
-def domain_setting(domain: str, domain_options, name: str):
-    """The value of domain setting ``name`` of a run: from its ``domain_options`` pairs, else the default."""
-    return dict(domain_options).get(name, DOMAIN_DEFAULTS[domain].get(name))
-
-
-def metric_range(domain: str, metric: str, domain_options=()) -> tuple[float, float]:
-    """The values a metric can take: GP [0, 100] %, TG [0, the episode limit] cycles or steps,
-    ARS [-1, 1] (a mean of discounted rewards in {-1, 0, 1}). Confidence bands are clipped to it."""
-    if metric == "gp":
-        return 0.0, 100.0
-    if metric == "tg":
-        return 0.0, float(domain_setting(domain, domain_options, EPISODE_LIMIT_OPTION[domain]))
-    if metric == "ars":
-        return -1.0, 1.0
-    return -math.inf, math.inf
+#: The advising methods, in the report's order (advising's own names).
+METHODS = tuple(STRATEGIES)
+#: The learners a configuration may name, by the ``learners`` class each stands for.
+LEARNERS = {"sarsa": "SarsaLambda", "q": "QLambda"}
+#: The domain a configuration has when none is named.
+DEFAULT_DOMAIN = "hfo"
+_DEFAULT = domains.get(DEFAULT_DOMAIN)
 
 
 @dataclass(frozen=True)
@@ -81,20 +35,20 @@ class RunConfig:
     alpha in (0, 1], gamma, lam, epsilon in [0, 1]; v_a, v_b > 0.
     """
 
-    domain: str = "hfo"
-    method: str = "psaf"
+    domain: str = DEFAULT_DOMAIN
+    method: str = METHODS[0]
     budget: float = math.inf
-    episodes: int = 10_000
-    eval_every: int = 20
-    eval_episodes: int = 100
-    learner: str = "sarsa"
-    alpha: float = 0.1
-    gamma: float = 0.9
-    lam: float = 0.9
-    epsilon: float = 0.1
-    v_a: float = 0.5
-    v_b: float = 1.5
-    explore: str = "uniform"            # "uniform" or "reference" (HFO's SHOOT/DRIBBLE-heavy pick)
+    episodes: int = _DEFAULT.protocol.episodes
+    eval_every: int = _DEFAULT.protocol.eval_every
+    eval_episodes: int = _DEFAULT.protocol.eval_episodes
+    learner: str = _DEFAULT.learner
+    alpha: float = _DEFAULT.learning["alpha"]
+    gamma: float = _DEFAULT.learning["gamma"]
+    lam: float = _DEFAULT.learning["lam"]
+    epsilon: float = _DEFAULT.learning["epsilon"]
+    v_a: float = _DEFAULT.v_a
+    v_b: float = _DEFAULT.v_b
+    explore: str = "uniform"            # a key of the domain's explore_probs (HFO: also "reference")
     selection: str = "random"           # PSAF's Γ: "random" or "confident"
     ask_after_first_episode: bool = False
     ask_once_per_state: bool = False
@@ -124,7 +78,24 @@ class RunConfig:
 
 
 def budget_str(budget: float) -> str:
+    """A budget as configurations, file names and labels write it: ``"inf"`` or the integer."""
     return "inf" if budget == math.inf else str(int(budget))
+
+
+def protocol_config(domain: str, **overrides) -> RunConfig:
+    """The configuration of the paper's protocol for ``domain`` (its registry entry), with ``overrides``.
+
+    ``domain_options`` in ``overrides`` (a mapping) add to the protocol's own.
+    """
+    d = domains.get(domain)
+    p = d.protocol
+    reference = d.ask_conditions == "reference"
+    values = dict(domain=domain, episodes=p.episodes, eval_every=p.eval_every, eval_episodes=p.eval_episodes,
+                  learner=d.learner, **d.learning, v_a=d.v_a, v_b=d.v_b, explore=d.explore,
+                  ask_after_first_episode=reference, ask_once_per_state=reference)
+    options = {**p.domain_options, **dict(overrides.pop("domain_options", {}))}
+    values.update(overrides)
+    return RunConfig(**values, domain_options=tuple(sorted(options.items())))
 
 
 def parse_budget(text) -> float:

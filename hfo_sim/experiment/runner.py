@@ -15,8 +15,8 @@ SMDP credit: ``R`` is the reward collected since the agent's last decision,
 each step's reward discounted by ``gamma`` per cycle elapsed before that step
 (so the agent whose decision ended the episode gets the reward undiscounted,
 a teammate that decided 30 cycles earlier gets ``gamma**30`` of it), and the
-bootstrap is discounted by ``gamma**k`` (SPEC section 4: the reference HFO
-implementation discounts per cycle). In the grid domains every step is one
+bootstrap is discounted by ``gamma**k`` (docs/learners.md, "SMDP discounting": the
+reference HFO implementation discounts per cycle). In the grid domains every step is one
 cycle, so this is ordinary SARSA(λ)/Q(λ).
 
 Evaluation (before training, at episode 0: the untrained team, as the paper's curves
@@ -26,10 +26,11 @@ fixed list of episode seeds drawn once per run, so every evaluation point of a
 run sees the same starts. ``eval_episodes = 0`` (Predator-Prey) averages the
 metric over the block of training episodes instead (no point at episode 0).
 
-Metrics: HFO ``gp`` (% of evaluation episodes with a goal) and ``tg`` (mean
-cycles of the scoring episodes, NaN when none scored); Predator-Prey ``tg``
-(steps to capture, the episode limit when not captured); Spread ``ars`` (per
-episode the mean over steps of ``gamma**t * r_t``, averaged over episodes).
+Metrics: every domain's registry entry lists its metrics and how each is measured
+(docs/protocols.md, "Metrics"): HFO ``gp`` (% of evaluation episodes with a goal) and
+``tg`` (mean cycles of the scoring episodes, NaN when none scored); Predator-Prey ``tg``
+(steps to capture, the episode limit when not captured); Spread ``ars`` (per episode the
+mean over steps of ``gamma**t * r_t``, averaged over episodes).
 """
 
 from __future__ import annotations
@@ -40,36 +41,56 @@ from typing import Callable
 
 import numpy as np
 
-from .config import PROTOCOLS, RunConfig
-from .. import domains
+from hfo_sim import domains
+from hfo_sim.constants import status_name
+
+from .config import LEARNERS, RunConfig
+
 
 def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
-    """The learners of one run (SARSA(λ) or Q(λ)) and their shared representation."""
+    """The learners of one run (SARSA(λ) or Q(λ)) and their shared representation, as the domain's
+    registry entry describes them (representation, exploratory pick, evaluation tie order)."""
     import learners
 
-    rep = learners.make_representation(domains.representation_spec(config.domain))
-    cls = learners.SarsaLambda if config.learner == "sarsa" else learners.QLambda
-    explore = None
-    tie_order = None
-    if config.domain == "hfo":   # the reference HFO implementation's evaluation ties and exploratory pick
-        tie_order = learners.HFO_REFERENCE_TIE_ORDER
-        if config.explore == "reference":
-            explore = learners.HFO_REFERENCE_EXPLORE
+    domain = domains.get(config.domain)
+    rep = learners.make_representation(dict(domain.representation))
+    cls = getattr(learners, LEARNERS[config.learner])
+    explore = domain.explore_probs[config.explore]
     agents = [cls(n_actions, rep, alpha=config.alpha, gamma=config.gamma, lam=config.lam,
-                  epsilon=config.epsilon, explore_probs=explore, tie_order=tie_order, rng=rngs[i])
+                  epsilon=config.epsilon, explore_probs=explore, tie_order=domain.tie_order, rng=rngs[i])
               for i in range(n_agents)]
     return rep, agents
 
 
 def make_strategy_for(config: RunConfig, agents, rng):
+    """The run's advising strategy (every strategy takes every option; those that do not apply are ignored)."""
     import advising
 
-    options = dict(v_a=config.v_a, v_b=config.v_b,
-                   ask_after_first_episode=config.ask_after_first_episode,
-                   ask_once_per_state=config.ask_once_per_state)
-    if config.method in ("psaf", "adhoctd-q"):
-        options["selection"] = config.selection
-    return advising.make_strategy(config.method, agents, config.budget, config.budget, rng, **options)
+    return advising.make_strategy(config.method, agents, config.budget, config.budget, rng,
+                                  v_a=config.v_a, v_b=config.v_b, selection=config.selection,
+                                  ask_after_first_episode=config.ask_after_first_episode,
+                                  ask_once_per_state=config.ask_once_per_state)
+
+
+def measure(metric, outcomes) -> float:
+    """The value of ``metric`` (a :class:`hfo_sim.domains.Metric`) over ``outcomes``: (success, cycles,
+    discounted mean reward) of each episode, in play order (docs/protocols.md, "Metrics")."""
+    n = len(outcomes)
+    if metric.measure == "success_percentage":
+        return 100.0 * sum(1 for ok, _, _ in outcomes if ok) / n
+    if metric.measure == "success_cycles":
+        goals = goal_cycles = 0
+        for ok, cycles, _ in outcomes:
+            if ok:
+                goals += 1
+                goal_cycles += cycles
+        return goal_cycles / goals if goals else math.nan
+    if metric.measure == "episode_cycles":
+        return float(np.mean([cycles for _, cycles, _ in outcomes]))
+    total = 0.0                                     # discounted_reward
+    for _, _, mean_disc in outcomes:
+        total += mean_disc
+    return total / n
 
 
 class Run:
@@ -83,14 +104,17 @@ class Run:
         ss = np.random.SeedSequence(seed)
         dom_ss, eval_ss, strat_ss, agents_ss = ss.spawn(4)
         opts = dict(config.domain_options)
-        self.domain = domains.make_domain(config.domain, seed=int(dom_ss.generate_state(1)[0]), **opts)
-        self.eval_domain = domains.make_domain(config.domain, seed=int(eval_ss.generate_state(1)[0]), **opts)
+        spec = domains.get(config.domain)
+        self.domain = spec.make_core(seed=int(dom_ss.generate_state(1)[0]), **opts)
+        self.eval_domain = spec.make_core(seed=int(eval_ss.generate_state(1)[0]), **opts)
         self.eval_seeds = [int(x) for x in eval_ss.spawn(1)[0].generate_state(max(config.eval_episodes, 1))]
         n = self.domain.n_agents
         agent_rngs = [np.random.default_rng(s) for s in agents_ss.spawn(n)]
         self.rep, self.agents = make_team(config, n, self.domain.n_actions, agent_rngs)
         self.strategy = make_strategy_for(config, self.agents, np.random.default_rng(strat_ss))
-        self.metric_names = PROTOCOLS[config.domain]["metrics"]
+        self.metrics = spec.metrics
+        self.metric_names = spec.metric_names
+        self.success = spec.success
 
     # -- one training episode -------------------------------------------------------------
     def train_episode(self, episode: int) -> None:
@@ -135,7 +159,7 @@ class Run:
                 agents[i].update_terminal(prev_s[i], prev_a[i], ret[i], since[i])
         self.strategy.end_episode(episode)
         if self.recorder is not None:
-            self.recorder.end_episode(dom, status=_status_name(dom.status))
+            self.recorder.end_episode(dom, status=status_name(dom.status))
 
     def _decide_logged(self, i, s, episode, step) -> int:
         """``strategy.decide``, logging each sharing event it adds to the recording."""
@@ -162,21 +186,21 @@ class Run:
             disc += reward * gamma ** steps
             steps += 1
         if self.recorder is not None:
-            self.recorder.end_episode(dom, status=_status_name(dom.status))
-        return _status_name(dom.status), dom.episode_cycles, disc / max(steps, 1)
+            self.recorder.end_episode(dom, status=status_name(dom.status))
+        return status_name(dom.status), dom.episode_cycles, disc / max(steps, 1)
 
     def evaluate(self, episode: int) -> dict[str, float]:
-        goals, goal_cycles, ars = 0, 0, 0.0
+        """Every metric of the domain over the greedy evaluation episodes."""
+        outcomes = []
         for seed in self.eval_seeds:
             status, cycles, mean_disc = self.eval_episode(seed, episode)
-            if status == "GOAL":
-                goals += 1
-                goal_cycles += cycles
-            ars += mean_disc
-        n = len(self.eval_seeds)
-        if self.config.domain == "hfo":
-            return {"gp": 100.0 * goals / n, "tg": goal_cycles / goals if goals else math.nan}
-        return {"ars": ars / n}
+            outcomes.append((status == self.success, cycles, mean_disc))
+        return {m.name: measure(m, outcomes) for m in self.metrics}
+
+    def evaluate_block(self, train_cycles: np.ndarray) -> dict[str, float]:
+        """Every metric over a block of training episodes (protocols with ``eval_episodes = 0``):
+        only episode lengths are kept of training episodes, so only ``episode_cycles`` applies."""
+        return {m.name: float(train_cycles.mean()) for m in self.metrics}
 
     # -- the protocol ------------------------------------------------------------------------
     def execute(self, progress: Callable[[int, dict], None] | None = None) -> tuple[dict, dict]:
@@ -209,12 +233,12 @@ class Run:
         for ep in range(cfg.episodes):
             self.train_episode(ep)
             train_cycles[ep] = self.domain.episode_cycles
-            train_status[ep] = _status_name(self.domain.status)
+            train_status[ep] = status_name(self.domain.status)
             if (ep + 1) % cfg.eval_every == 0:
                 if cfg.eval_episodes > 0:
                     values = self.evaluate(ep + 1)
                 else:   # Predator-Prey: the block of training episodes is the evaluation
-                    values = {"tg": float(train_cycles[ep + 1 - cfg.eval_every: ep + 1].mean())}
+                    values = self.evaluate_block(train_cycles[ep + 1 - cfg.eval_every: ep + 1])
                 record(ep + 1, values)
         arrays = {"eval_episode": eval_episode, "spent_ask": spent_ask, "spent_give": spent_give,
                   "train_cycles": train_cycles, "train_status": train_status}
@@ -226,10 +250,6 @@ class Run:
                 "n_agents": n, "metrics": list(self.metric_names),
                 "elapsed_s": round(time.perf_counter() - t0, 3)}
         return meta, arrays
-
-
-def _status_name(status) -> str:
-    return status.name if hasattr(status, "name") else str(status)
 
 
 def run_seed(root_seed: int, config: RunConfig, run: int) -> int:
