@@ -1,4 +1,8 @@
-"""The six high-level HFO features of an attacker (SPEC section 3).
+"""The six high-level HFO features of an attacker (docs/hfo.md, "The six features"): the one implementation.
+
+:func:`hfo_features` computes them for one attacker at a decision point (the simulator's
+``observation``); :func:`hfo_features_batch` for every attacker in every cycle of a recorded
+episode at once (the recorder), with the same formulas vectorised.
 
 These are the "high-level feature set" of the HFO platform (Hausknecht et al.,
 "Half Field Offense: An Environment for Multiagent Learning and Ad Hoc
@@ -45,7 +49,8 @@ import numpy as np
 
 from hfo_sim.constants import GOAL_HALF_WIDTH, KICKABLE_DISTANCE, MAX_R, PITCH_HALF_LENGTH
 
-__all__ = ["FEATURE_NAMES", "N_FEATURES", "OPPONENT_BLOCK_HALF_WIDTH", "goal_opening_angle", "hfo_features"]
+__all__ = ["FEATURE_NAMES", "N_FEATURES", "OPPONENT_BLOCK_HALF_WIDTH", "goal_opening_angle", "hfo_features",
+           "hfo_features_batch"]
 
 FEATURE_NAMES = (
     "able_to_kick",
@@ -142,7 +147,7 @@ def goal_opening_angle(x: float, y: float, opponents: np.ndarray) -> float:
     """Widest gap (radians, in [0, pi]) of the post-to-post angle seen from (x, y) left free by opponents.
 
     The goal mouth spans the angle between the posts (52.5, -7.01) and (52.5, 7.01);
-    each opponent at distance d blocks its bearing +- atan2(0.5425, d) (SPEC section 3).
+    each opponent at distance d blocks its bearing +- atan2(0.5425, d) (docs/hfo.md).
     ``opponents`` is an (m, 2) array of positions in metres (m may be 0).
     """
     x = float(x)
@@ -209,25 +214,80 @@ def hfo_features(self_i: int, attackers: np.ndarray, kickable: bool, opponents: 
     return out
 
 
-def benchmark(n_calls: int = 20000, seed: int = 0) -> dict:
-    """Timing of the feature code (for ``python -m hfo_sim.bench``): microseconds per call.
+# --------------------------------------------------------------------------- batch: a whole episode
+def _wrap_array(a: np.ndarray) -> np.ndarray:
+    """:func:`_wrap` element-wise."""
+    return np.remainder(a + _PI, _TWO_PI) - _PI
 
-    Scenes: 3 attackers and 1 keeper at random positions of the attacking half,
-    ``out`` buffer given (the simulator's decision-point path).
+
+def _opening_one(x: np.ndarray, y: np.ndarray, ox: np.ndarray, oy: np.ndarray) -> np.ndarray:
+    """:func:`_opening` with exactly one opponent, element-wise (radians).
+
+    The same steps as the scalar code: the post-to-post interval measured from the
+    direction of the goal centre, the opponent's bearing +- atan2(0.5425, distance)
+    cut out of it, the widest remaining gap, at most pi.
     """
-    import time
+    gx, gw = _GX, _GW
+    x, y, ox, oy = np.broadcast_arrays(x, y, ox, oy)
+    dx = gx - x
+    on_mouth = (dx == 0.0) & (-gw < y) & (y < gw)
+    ref = np.where(on_mouth, 0.0, np.arctan2(-y, dx))
+    a = _wrap_array(np.arctan2(gw - y, dx) - ref)
+    b = _wrap_array(np.arctan2(-gw - y, dx) - ref)
+    lo = np.where(a < b, a, b)
+    hi = np.where(a < b, b, a)
+    mid = 0.5 * (lo + hi)
+    ex = ox - x
+    ey = oy - y
+    h = np.arctan2(_H, np.hypot(ex, ey))
+    rb = mid + _wrap_array(np.arctan2(ey, ex) - ref - mid)
+    b_lo = rb - h
+    b_hi = rb + h
+    free = (b_hi <= lo) | (b_lo >= hi)
+    left = np.where(b_lo > lo, b_lo - lo, 0.0)
+    right = np.where(b_hi < hi, hi - b_hi, 0.0)
+    best = np.where(free, hi - lo, np.maximum(left, right))
+    return np.minimum(best, _PI)
 
-    rng = np.random.default_rng(seed)
-    scenes = [(np.column_stack([rng.uniform(0.0, 52.5, 3), rng.uniform(-34.0, 34.0, 3)]),
-               np.array([[rng.uniform(40.0, 52.5), rng.uniform(-10.0, 10.0)]])) for _ in range(64)]
-    out = np.empty(N_FEATURES)
-    t0 = time.perf_counter()
-    for k in range(n_calls):
-        att, opp = scenes[k & 63]
-        hfo_features(k % 3, att, True, opp, out)
-    t1 = time.perf_counter()
-    for k in range(n_calls):
-        att, opp = scenes[k & 63]
-        goal_opening_angle(att[0, 0], att[0, 1], opp)
-    t2 = time.perf_counter()
-    return {"hfo_features_us": (t1 - t0) / n_calls * 1e6, "goal_opening_angle_us": (t2 - t1) / n_calls * 1e6}
+
+def hfo_features_batch(att: np.ndarray, kickable: np.ndarray, opponents: np.ndarray) -> np.ndarray:
+    """The six features of every attacker in every one of T cycles, shape (T, n, 6) (a recorded episode).
+
+    att: (T, n, 2) attacker positions (m); kickable: (T, n) bool; opponents: (T, k, 2).
+    The values of :func:`hfo_features` row by row (to rounding: the tests check 1e-12), but
+    each attacker's goal opening angle is computed once per cycle and reused as a teammate
+    feature of the others, and everything is vectorised over the cycles (with one opponent,
+    HFO's keeper; more opponents use the scalar opening code).
+    """
+    T, n = att.shape[:2]
+    x = att[..., 0]
+    y = att[..., 1]
+    if opponents.shape[1] == 1:              # HFO's one keeper: vectorised
+        opening = _opening_one(x, y, opponents[:, :1, 0], opponents[:, :1, 1])
+    else:
+        opening = np.empty((T, n))
+        for t in range(T):
+            opp = opponents[t]
+            for j in range(n):
+                opening[t, j] = goal_opening_angle(x[t, j], y[t, j], opp)
+    f = np.empty((T, n, N_FEATURES))
+    dx = _GX - x
+    f[..., 0] = np.where(kickable, 1.0, -1.0)
+    f[..., 1] = np.minimum(np.hypot(dx, y) * _INV_MAX_R2 - 1.0, 1.0)
+    f[..., 2] = np.arctan2(-y, dx) * _INV_PI
+    norm = opening * _INV_PI2 - 1.0
+    f[..., 3] = norm
+    if n == 1:
+        f[..., 4] = -1.0
+        f[..., 5] = -1.0
+        return f
+    ex = x[:, None, :] - x[:, :, None]          # [t, i, j] = x_j - x_i
+    ey = y[:, None, :] - y[:, :, None]
+    d = ex * ex + ey * ey
+    eye = np.eye(n, dtype=bool)[None]
+    near = np.where(eye, np.inf, d).argmin(axis=2)                    # first of the nearest
+    far = n - 1 - np.where(eye, -1.0, d)[:, :, ::-1].argmax(axis=2)   # last of the farthest
+    rows = np.arange(T)[:, None]
+    f[..., 4] = norm[rows, near]
+    f[..., 5] = norm[rows, far]
+    return f

@@ -139,12 +139,23 @@ def read_episodes(path) -> list[dict]:
 
 
 def read_meta(path) -> dict:
-    """The file's static ``/meta`` values: domain ("hfo", "predator-prey", "spread"), n_agents, size."""
+    """The file's static ``/meta`` values: domain ("hfo", "predator-prey", "spread"), n_agents, size,
+    success (the status of a successful episode; absent in files written before it was kept)."""
     for ch in _chunks(path, content="/meta", is_static=True):
         if ch.entity_path == "/meta":
             d = ch.to_record_batch().to_pydict()
             return {k: _unwrap(v[0]) for k, v in d.items() if k != "rerun.controls.RowId"}
     raise RecordingError(f"{path} is not an hfo_sim recording (no /meta entity)")
+
+
+def success_episodes(path, eps: list[dict]) -> list[dict]:
+    """The episodes of ``eps`` (read from ``path``) that ended in the file's success status."""
+    try:
+        success = read_meta(path).get("success")
+    except RecordingError:
+        success = None
+    wanted = SUCCESS_STATUSES if success is None else {success}
+    return [e for e in eps if e.get("outcome") in wanted]
 
 
 def goal_blueprint(meta: dict, start: int, end: int):
@@ -287,7 +298,7 @@ def screenshot(path, out, cycle: int | None = None, width: int = 1920, height: i
     import time
 
     eps = read_episodes(path)
-    goals = [e for e in eps if e.get("outcome") in SUCCESS_STATUSES]
+    goals = success_episodes(path, eps)
     target = goals[0] if goals else (eps[0] if eps else None)
     if target is None:
         raise RecordingError(f"{path} holds no recorded episode")
@@ -366,7 +377,7 @@ def _main(argv) -> int:
             return EXIT_FAILED
         print(f"{args.screenshot}: cycle {at} of {args.file}")
         return 0
-    goals = [e for e in eps if e.get("outcome") in SUCCESS_STATUSES]
+    goals = success_episodes(args.file, eps)
     if args.goals:
         print(f"{args.file}: {len(goals)} goal episode(s) of {len(eps)}")
         for e in goals:

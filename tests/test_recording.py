@@ -17,9 +17,8 @@ from hfo_sim.constants import (
 )
 from hfo_sim.game import HFOGame
 from hfo_sim.grid.spread import SpreadCore
-from hfo_sim.recording import (
-    EPISODE_GAP, EpisodeRecorder, pitch_strips, recording_path, sweep_recorder,
-)
+from hfo_sim.experiment.recordings import recording_path, sweep_recorder
+from hfo_sim.recording import EPISODE_GAP, EpisodeRecorder, pitch_strips
 from hfo_sim import replay
 from hfo_sim.replay import RecordingError, read_entities, read_episodes, read_meta, read_rows
 
@@ -267,7 +266,7 @@ def test_file_has_default_blueprint_and_meta(all_file):
     reader = rr.chunk.RrdReader(str(path))
     assert reader.blueprints(), "default blueprint stored in the file"
     assert reader.recordings()[0].application_id == "hfo_sim"
-    assert read_meta(path) == {"domain": "hfo", "n_agents": 3, "size": 0}
+    assert read_meta(path) == {"domain": "hfo", "n_agents": 3, "size": 0, "success": "GOAL"}
 
 
 def test_goal_blueprint_selects_the_goal_range(tmp_path):
@@ -391,14 +390,14 @@ def test_grid_recording_spread_goals_mode(tmp_path):
         core.set_positions([(1, 2), (4, 3)])
         assert core.step([2, 1]) == (1.0, True, 1)
         assert rec.end_episode(core, core.status) is True
-        assert "step" not in vars(core)
+        assert core.step_hook is None and "step" not in vars(core)   # observed through the hook, which is gone
         # never covered: both stay in a corner for the 20 steps
         rec.begin_episode(core, episode=1, phase="train")
         core.set_positions([(0, 0), (0, 0)])
         while not core.done:
             core.step([0, 0])
         assert rec.end_episode(core, core.status) is False
-    assert read_meta(path) == {"domain": "spread", "n_agents": 2, "size": 6}
+    assert read_meta(path) == {"domain": "spread", "n_agents": 2, "size": 6, "success": "COVERED"}
     eps = read_episodes(path)
     assert [(e["episode"], e["outcome"], e["cycles"]) for e in eps] == [(0, "COVERED", 1)]
     agents = read_rows(path, "/world/agents")
@@ -464,9 +463,9 @@ def test_bad_input(tmp_path, seeds):
         rec.begin_episode(game, episode=2)
 
 
-def test_features_table_equals_hfo_features_every_cycle():
+def test_batch_features_equal_hfo_features_every_cycle():
     from hfo_sim.features import hfo_features
-    from hfo_sim.recording import features_table
+    from hfo_sim.features import hfo_features_batch as features_table
 
     rng = np.random.default_rng(5)
     for n in (1, 2, 3, 4):
@@ -544,7 +543,7 @@ def test_grid_recording_predator_prey_all_mode(tmp_path):
             finals.append(core.positions())
             rec.end_episode(core, core.status)
     eps = read_episodes(path)
-    assert read_meta(path) == {"domain": "predator-prey", "n_agents": 4, "size": 5}
+    assert read_meta(path) == {"domain": "predator-prey", "n_agents": 4, "size": 5, "success": "CAPTURED"}
     assert len(eps) == 2
     assert all((e["outcome"], e["cycles"]) == ("OUT_OF_TIME", 12) or e["outcome"] == "CAPTURED" for e in eps)
     agents = read_rows(path, "/world/agents")
@@ -607,7 +606,7 @@ def test_a_killed_writer_leaves_a_readable_file(tmp_path, seeds):
         "from hfo_sim.game import HFOGame\n"
         "from hfo_sim.constants import Action\n"
         "from hfo_sim import recording\n"
-        "recording.FLUSH_CYCLES = 1\n"
+        "recording.recorder.FLUSH_CYCLES = 1\n"
         "g = HFOGame(offense=3, seed=0)\n"
         f"rec = recording.EpisodeRecorder({str(path)!r})\n"
         "for k in range(2):\n"

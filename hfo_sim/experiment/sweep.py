@@ -69,7 +69,7 @@ def execute_task(task: Task, root: str, progress_queue=None, record: str = "none
     The run file is written first, then (``team_path``) the trained team
     (``hfo_sim.experiment.team``), so a team that cannot be saved never costs the run.
     ``write=False``: do not write the run file (used to rebuild a team of a finished run).
-    ``record``/``record_evals``: rerun recording of the run (:func:`hfo_sim.recording.sweep_recorder`).
+    ``record``/``record_evals``: rerun recording of the run (:func:`hfo_sim.experiment.recordings.sweep_recorder`).
     A failed run's traceback goes to ``failed/``; if even that cannot be written (a full
     disk), the outcome says so instead of raising, so every backend reports the same.
     Progress reports are best-effort: a broken progress channel never fails a run.
@@ -90,7 +90,7 @@ def execute_task(task: Task, root: str, progress_queue=None, record: str = "none
     notes = []
     try:
         if record != "none":
-            from ..recording import sweep_recorder
+            from .recordings import sweep_recorder
 
             recorder = sweep_recorder(Path(root), task, record, record_evals=record_evals)
             if recorder.replaced:
