@@ -34,43 +34,21 @@ from pathlib import Path
 from .cli import Parser, check_output_file, exit_process, plural, run_main
 
 
-def bench_train(episodes: int = 200, seed: int = 0) -> dict:
-    """Time the HFO paper protocol with PSAF for ``episodes`` training episodes (evaluation every 20 with
-    100 episodes, as the paper) and extrapolate linearly to the full 10,000."""
-    import math
-
-    from .experiment.config import PROTOCOLS, RunConfig
-    from .experiment.runner import Run
-
-    proto = PROTOCOLS["hfo"]
-    cfg = RunConfig(domain="hfo", method="psaf", budget=math.inf, episodes=episodes, eval_every=20,
-                    eval_episodes=100, learner="sarsa", v_a=proto["v_a"], v_b=proto["v_b"],
-                    explore="reference", ask_after_first_episode=True, ask_once_per_state=True)
-    run = Run(cfg, 0, seed)
-    t0 = time.perf_counter()
-    meta, arrays = run.execute()
-    dt = time.perf_counter() - t0
-    cycles = int(arrays["train_cycles"].sum())
-    return {"episodes": episodes, "seconds": round(dt, 2),
-            "train_cycles": cycles,
-            "extrapolated_10000_episodes_s": round(dt * 10_000 / episodes, 1),
-            "final_gp": float(arrays["metric_gp"][-1])}
-
-
+#: Section name -> (module of hfo_sim.benchmarks, function, its arguments under --quick).
 SECTIONS = {
     "sim": ("hfo_sim.benchmarks.sim", "bench_sim", {"cycles": 5_000}),
     "fidelity": ("hfo_sim.benchmarks.fidelity", "bench_fidelity", {"trials": 300}),
-    "features": ("hfo_sim.features", "benchmark", {}),
-    "gym": ("hfo_sim.envs.gym_env", "benchmark", {}),
-    "parallel": ("hfo_sim.envs.parallel_env", "benchmark", {}),
-    "keeper_harness": ("scripted_keeper.evaluate", "bench_evaluate", {"episodes": 30}),
+    "features": ("hfo_sim.benchmarks.features", "bench_features", {}),
+    "gym": ("hfo_sim.benchmarks.envs", "bench_gym", {}),
+    "parallel": ("hfo_sim.benchmarks.envs", "bench_parallel", {}),
+    "keeper_harness": ("hfo_sim.benchmarks.keeper_harness", "bench_evaluate", {"episodes": 30}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
-    "advising": ("advising", "bench", {}),
+    "advising": ("hfo_sim.benchmarks.advising", "bench_advising", {}),
     "grid": ("hfo_sim.benchmarks.grid", "bench_grid", {"core_steps": 20_000, "spread_episodes": 2_000,
                                                          "pp_episodes": 200, "pp10_episodes": 2}),
     "recording": ("hfo_sim.benchmarks.recording", "bench_recording", {"cycles": 2000, "repeats": 1}),
-    "report": ("hfo_sim.report", "bench_report", {"n_runs": 4, "n_points": 100}),
-    "train": (__name__, "bench_train", {"episodes": 40}),
+    "report": ("hfo_sim.benchmarks.report", "bench_report", {"n_runs": 4, "n_points": 100}),
+    "train": ("hfo_sim.benchmarks.train", "bench_train", {"episodes": 40}),
 }
 
 
@@ -140,7 +118,7 @@ ROWS = (
         "Multi-IQL", "{:.1f} s", "< 10 s", _from_episodes("spread_episodes", "spread_extrapolated")),
     Row("grid", "pp_run_s", "one Predator-Prey run (10,000 episodes, 5 x 5 torus), Multi-IQL", "{:.0f} s",
         "< 60 s", _from_episodes("pp_episodes", "pp_extrapolated")),
-    Row("grid", "pp10_run_s_extrapolated", "the same on SPEC's 10 x 10 torus", "{:,.0f} s", "",
+    Row("grid", "pp10_run_s_extrapolated", "the same on a 10 x 10 torus", "{:,.0f} s", "",
         _from_episodes("pp10_episodes")),
     Row("grid", "sweep_spread_core_hours", "the paper's Spread sweep (1,000 runs x 12 configurations)",
         "{:,.0f} core-hours", "", _from_single_runs),

@@ -41,7 +41,7 @@ def test_extrapolated_figures_are_labelled_and_skipped_in_quick_mode():
     by_what = {what: (value, target) for what, value, target in full}
     assert by_what["one Predator-Prey run (10,000 episodes, 5 x 5 torus), Multi-IQL (extrapolated from 200 "
                    "episodes)"] == ("6616 s", "< 60 s")
-    assert by_what["the same on SPEC's 10 x 10 torus (extrapolated from 2 episodes)"] == ("4,864 s", "")
+    assert by_what["the same on a 10 x 10 torus (extrapolated from 2 episodes)"] == ("4,864 s", "")
     quick, skipped = bench.table_rows("grid", GRID_QUICK, quick=True)
     assert skipped == 5 and [w for w, _, _ in quick] == ["Predator-Prey core (10 x 10), random actions",
                                                          "Spread core, random actions"]

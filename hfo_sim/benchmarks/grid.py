@@ -2,11 +2,11 @@
 
 Measured (wall-clock seconds via ``time.perf_counter`` on the calling process, one core):
 
-* ``*_core_steps_per_s``: core steps per second (Predator-Prey on SPEC's 10 x 10 torus) under
+* ``*_core_steps_per_s``: core steps per second (Predator-Prey on a 10 x 10 torus) under
   uniformly random actions, one
   ``observation(i)`` per agent per step included (the learners read them every step);
   ``*_core_bare_steps_per_s`` the same without observations.
-* ``spread_run_s``: one run of the paper's Spread protocol (SPEC section 7): 50,000
+* ``spread_run_s``: one run of the paper's Spread protocol (docs/protocols.md): 50,000
   training episodes of two independent SARSA(lambda) learners (tabular, alpha 0.1,
   gamma 0.9, lambda 0.9, epsilon 0.1), and every 100 training episodes 100 greedy
   evaluation episodes (ARS).  Target: < 10 s.  ``spread_run_full_s`` is the time of
@@ -16,7 +16,7 @@ Measured (wall-clock seconds via ``time.perf_counter`` on the calling process, o
   the protocol's evaluation is the training episodes themselves.  Target: < 60 s.
   ``pp_episodes`` < 10,000 times the first episodes and extrapolates linearly (an
   over-estimate: episodes shorten as the predators learn); ``pp_extrapolated`` says whether
-  that happened.  ``pp10_*``: the same on SPEC's 10 x 10 torus, where nothing is captured.
+  that happened.  ``pp10_*``: the same on a 10 x 10 torus, where nothing is captured.
 * ``sweep_*_core_hours``: the paper's whole sweep on this machine, extrapolated from the
   single runs without advising: Spread 1,000 runs x 12 configurations, Predator-Prey
   100 x 12 (core-hours; divide by the cores used).
@@ -58,14 +58,11 @@ def core_steps_per_s(core, n_steps: int, seed: int = 0, observe: bool = True) ->
 
 def _protocol_run(domain: str, episodes: int, eval_every: int, eval_episodes: int, seed: int, **options):
     """One Multi-IQL run of the project's runner (no advising); returns (seconds, meta, arrays)."""
-    from ..experiment.config import PROTOCOLS, RunConfig
+    from ..experiment.config import protocol_config
     from ..experiment.runner import Run
 
-    proto = PROTOCOLS[domain]
-    options = {**proto.get("domain_options", {}), **options}
-    cfg = RunConfig(domain=domain, method="multi-iql", episodes=episodes, eval_every=eval_every,
-                    eval_episodes=eval_episodes, learner=proto["learner"], v_a=proto["v_a"], v_b=proto["v_b"],
-                    domain_options=tuple(sorted(options.items())))
+    cfg = protocol_config(domain, method="multi-iql", episodes=episodes, eval_every=eval_every,
+                          eval_episodes=eval_episodes, domain_options=options)
     run = Run(cfg, 0, seed)
     t0 = time.perf_counter()
     meta, arrays = run.execute()
@@ -98,7 +95,7 @@ def bench_grid(core_steps: int = 200_000, spread_episodes: int = 50_000, pp_epis
     """All grid timings (see the module docstring); about five minutes on one core with the defaults.
 
     Predator-Prey: the protocol's 5 x 5 torus, ``pp_episodes`` timed (extrapolated to 10,000
-    when fewer); SPEC's 10 x 10, where untrained predators never capture and every episode runs
+    when fewer); the 10 x 10 torus, where untrained predators never capture and every episode runs
     the full 2,500 steps, ``pp10_episodes`` timed and extrapolated.
     """
     out: dict = {}

@@ -17,7 +17,8 @@ import time
 
 import numpy as np
 
-from learners import HFO_REFERENCE_EXPLORE, HFO_REFERENCE_TIE_ORDER, OneDTiles, QLambda, SarsaLambda, Tabular, TileCoding
+from hfo_sim.domains import HFO_REFERENCE_EXPLORE, HFO_REFERENCE_TIE_ORDER
+from learners import OneDTiles, QLambda, SarsaLambda, Tabular, TileCoding
 
 
 def _run(agent, rep, observations: np.ndarray, episode_len: int, k: int, rewards: np.ndarray) -> tuple[float, float]:

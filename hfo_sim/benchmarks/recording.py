@@ -16,7 +16,7 @@ on the shared machine are not), the slow-down of each against ``none`` in %, goa
 episodes, the bytes written per recorded cycle, and the fixed cost of one file
 (create, static pitch and blueprint, close; included in the times above).
 Grid: Predator-Prey steps/s of random predators without recording and in mode
-``goals`` (every episode buffered through the shadowed ``step``).
+``goals`` (every episode buffered through the core's ``step_hook``).
 """
 
 from __future__ import annotations
@@ -111,11 +111,11 @@ def bench_recording(cycles: int = 8_000, seed: int = 0, repeats: int = 5) -> dic
 
 def _bench_hook(seed: int, calls: int = 20_000) -> float:
     """Microseconds per call of the HFO buffering hook alone (on a live game's state)."""
-    from hfo_sim.recording import _HFOTrack
+    from hfo_sim.recording import HFOTrack
 
     game = HFOGame(offense=3, seed=seed)
     game.reset(seed)
-    track = _HFOTrack(game)
+    track = HFOTrack(game)
     hook = track.hook
     best = math.inf
     for _ in range(5):
@@ -134,7 +134,7 @@ def _bench_grid(tmp: Path, repeats: int, seed: int, steps: int = 20_000) -> dict
     def play(rec) -> tuple[float, int]:
         core = PredatorPreyCore(seed=seed, max_steps=500)
         rng = np.random.default_rng(seed)
-        acts = rng.integers(5, size=(steps, 4)).tolist()
+        acts = rng.integers(core.n_actions, size=(steps, core.n_agents)).tolist()
         done = ep = 0
         t0 = time.process_time()
         while done < steps:

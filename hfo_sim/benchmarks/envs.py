@@ -1,0 +1,53 @@
+"""Throughput of the HFO environments: decisions and cycles per second of the Gymnasium and the PettingZoo env."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from hfo_sim.constants import Action
+from hfo_sim.envs.gym_env import HFOEnv
+from hfo_sim.envs.parallel_env import HFOParallelEnv
+
+MOVE = int(Action.MOVE)
+
+
+def bench_gym(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
+    """Throughput of HFOEnv with random ball actions (for ``python -m hfo_sim.bench``).
+
+    Returns env steps (decisions) per second, simulated cycles per second and
+    episodes run, over ``n_steps`` steps of ``offense`` attackers (scripted teammates).
+    """
+    env = HFOEnv(offense=offense)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    cycles = 0
+    episodes = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        _, _, term, trunc, info = env.step(int(rng.integers(4)))
+        cycles += info["cycles"]
+        if term or trunc:
+            episodes += 1
+            cycles += env.reset()[1]["cycles"]
+    dt = time.perf_counter() - t0
+    return {"gym_steps_per_s": n_steps / dt, "gym_cycles_per_s": cycles / dt, "gym_episodes": episodes}
+
+
+def bench_parallel(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict:
+    """Throughput of the PettingZoo env with masked random actions (for ``python -m hfo_sim.bench``)."""
+    env = HFOParallelEnv(offense=offense)
+    rng = np.random.default_rng(seed)
+    obs, infos = env.reset(seed=seed)
+    cycles = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        actions = {a: (int(rng.integers(4)) if obs[a]["action_mask"][0] else MOVE) for a in env.agents}
+        obs, _, _, _, infos = env.step(actions)
+        cycles += infos["offense_0"]["cycles"]
+        if not env.agents:
+            obs, infos = env.reset()
+            cycles += infos["offense_0"]["cycles"]
+    dt = time.perf_counter() - t0
+    return {"parallel_steps_per_s": n_steps / dt, "parallel_cycles_per_s": cycles / dt}
