@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -107,6 +104,24 @@ def test_one_and_two_workers_give_identical_results(tmp_path):
     _assert_same_results(tmp_path / "w1", tmp_path / "w2")
 
 
+#: ``python -m hfo_sim.train`` whose process gets a real SIGINT right after its second run file is written:
+#: where the interrupt lands depends on no machine's speed.
+TRAIN_INTERRUPTED_AFTER_2_RUNS = """
+import os, signal, sys
+from hfo_sim import train
+from hfo_sim.cli import exit_process
+from hfo_sim.experiment import results
+write, written = results.write_run, []
+def write_then_interrupt(*args, **kwargs):
+    write(*args, **kwargs)
+    written.append(args[0])
+    if len(written) == 2:
+        os.kill(os.getpid(), signal.SIGINT)
+results.write_run = write_then_interrupt
+exit_process(train.main(sys.argv[1:]))
+"""
+
+
 def test_interrupted_sweep_resumes_to_the_same_results(tmp_path):
     args = ["--domain", "spread", "--method", "psaf", "multi-iql", "--budget", "inf", "3", "--runs", "3",
             "--seed", "5", "--episodes", "300", "--eval-every", "100", "--eval-episodes", "20",
@@ -114,17 +129,11 @@ def test_interrupted_sweep_resumes_to_the_same_results(tmp_path):
     full = tmp_path / "full"
     assert train.main([*args, "--out", str(full)]) == 0
     part = tmp_path / "part"
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "hfo_sim.train", *args, "--out", str(part)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    deadline = time.time() + 120
-    while time.time() < deadline and len(results.finished_runs(part)) < 2 and proc.poll() is None:
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    n_before = len(results.finished_runs(part))
-    assert proc.returncode == 130, err.decode()[-500:]
-    assert 2 <= n_before < 12
+    proc = subprocess.run([sys.executable, "-c", TRAIN_INTERRUPTED_AFTER_2_RUNS, *args, "--out", str(part)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 130, proc.stderr[-500:]
+    assert proc.stderr.strip().endswith(f"continue with --resume {part}")
+    assert len(results.finished_runs(part)) == 2
     assert not list(part.rglob("*.tmp"))           # nothing half-written
     assert train.main([*args, "--resume", str(part)]) == 0
     _assert_same_results(full, part)
