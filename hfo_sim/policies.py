@@ -21,32 +21,34 @@ import math
 
 import numpy as np
 
-from hfo_sim.constants import MAX_R, Action
+from hfo_sim.constants import BALL_ACTIONS, MAX_R, N_BALL_ACTIONS, Action
+from hfo_sim.features import N_FEATURES
 
 __all__ = ["POLICIES", "random_ball_policy", "shoot_policy", "scripted_ball_policy",
-           "SHOOT_DISTANCE", "SHOOT_MIN_OPENING", "CLOSE_SHOT_DISTANCE", "PASS_MARGIN"]
+           "SHOOT_DISTANCE", "SHOOT_MIN_OPENING", "CLOSE_SHOT_DISTANCE", "CLOSE_SHOT_MIN_OPENING", "PASS_MARGIN"]
 
-_BALL_ACTIONS = (Action.SHOOT, Action.PASS_NEAR, Action.PASS_FAR, Action.DRIBBLE)
 
 #: Shoot from within this distance (m) of the goal centre when the opening is at least SHOOT_MIN_OPENING.
 SHOOT_DISTANCE = 22.0
 #: Smallest free goal angle (radians, about 8 degrees) worth a shot from SHOOT_DISTANCE.
 SHOOT_MIN_OPENING = 0.14
-#: Within this distance (m) any free gap at all (above 0.04 rad) is worth a shot.
+#: Within this distance (m) any free gap at all (CLOSE_SHOT_MIN_OPENING) is worth a shot.
 CLOSE_SHOT_DISTANCE = 10.0
+#: The smallest free goal angle (radians, about 2 degrees) worth a shot from CLOSE_SHOT_DISTANCE.
+CLOSE_SHOT_MIN_OPENING = 0.04
 #: A teammate's goal opening angle must beat one's own by this much (radians, about 11 degrees) to pass.
 PASS_MARGIN = 0.2
 
 
 def _check(obs) -> None:
-    if len(obs) != 6:
+    if len(obs) != N_FEATURES:
         raise ValueError(f"obs must be the 6 HFO features, got length {len(obs)}")
 
 
 def random_ball_policy(obs, rng: np.random.Generator) -> Action:
     """A ball action drawn uniformly from SHOOT, PASS_NEAR, PASS_FAR, DRIBBLE."""
     _check(obs)
-    return _BALL_ACTIONS[int(rng.integers(4))]
+    return BALL_ACTIONS[int(rng.integers(N_BALL_ACTIONS))]
 
 
 def shoot_policy(obs, rng: np.random.Generator) -> Action:
@@ -58,7 +60,7 @@ def shoot_policy(obs, rng: np.random.Generator) -> Action:
 def scripted_ball_policy(obs, rng: np.random.Generator) -> Action:
     """A sensible hand-written attacker; deterministic given obs (rng unused, kept for the interface).
 
-    Decodes the features back to metres and radians (SPEC section 3):
+    Decodes the features back to metres and radians (docs/hfo.md, "The six features"):
     distance to the goal centre ``d = (obs[1] + 1) / 2 * maxR`` and goal opening
     angles ``open = (obs[k] + 1) / 2 * pi``. Then, in order:
 
@@ -72,7 +74,7 @@ def scripted_ball_policy(obs, rng: np.random.Generator) -> Action:
     _check(obs)
     dist = (float(obs[1]) + 1.0) * 0.5 * MAX_R
     own = (float(obs[3]) + 1.0) * 0.5 * math.pi
-    if (dist <= SHOOT_DISTANCE and own >= SHOOT_MIN_OPENING) or (dist <= CLOSE_SHOT_DISTANCE and own >= 0.04):
+    if (dist <= SHOOT_DISTANCE and own >= SHOOT_MIN_OPENING) or (dist <= CLOSE_SHOT_DISTANCE and own >= CLOSE_SHOT_MIN_OPENING):
         return Action.SHOOT
     near = (float(obs[4]) + 1.0) * 0.5 * math.pi
     far = (float(obs[5]) + 1.0) * 0.5 * math.pi

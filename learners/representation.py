@@ -8,7 +8,7 @@ learners); ``tiles`` is a tuple of non-negative ints, the active features.
   (``n_features is None``).  Integer observations are their own key; float
   observations with ``scale`` are rounded: ``key = tuple(round(x * scale))``
   (Spread: relative coordinates divided by the grid size 6, times 6 -> ints).
-* :class:`OneDTiles` -- the reference HFO tile coder (SPEC section 4): per feature
+* :class:`OneDTiles` -- the reference HFO tile coder (docs/learners.md): per feature
   ``n_tiles`` one-dimensional tiles of ``width`` offset by ``offset``; the tuple of
   active tiles is a tabular key (``n_features is None``).
 * :class:`TileCoding` -- Sutton-style linear tile coding (Sutton & Barto 2018,
@@ -170,7 +170,7 @@ class Tabular:
 
 
 class OneDTiles:
-    """The reference HFO tile coder: ``n_tiles`` 1-D tiles per feature (SPEC section 4).
+    """The reference HFO tile coder: ``n_tiles`` 1-D tiles per feature (docs/learners.md).
 
     Tile ``i`` of every feature covers the half-open interval
     ``[low + offset*i, low + offset*i + width)`` (defaults: ``[-1 + 0.2 i, -0.5 + 0.2 i)``),

@@ -1,4 +1,4 @@
-"""The six HFO features against hand-computed values (SPEC section 3)."""
+"""The six HFO features against hand-computed values (docs/hfo.md, "The six features")."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Predator-Prey core and PettingZoo wrapper (SPEC section 6; module hfo_sim.grid.predator_prey)."""
+"""Predator-Prey core and PettingZoo wrapper (docs/grid.md; module hfo_sim.grid.predator_prey)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Spread core and PettingZoo wrapper (SPEC section 6; module hfo_sim.grid.spread)."""
+"""Spread core and PettingZoo wrapper (docs/grid.md; module hfo_sim.grid.spread)."""
 
 from __future__ import annotations
 
