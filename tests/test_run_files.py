@@ -1,0 +1,67 @@
+"""Same seeds, same run files: grid-domain runs of every method give the run files the code gave before
+the restructuring into a domain registry (digests recorded at commit 97a660c).
+
+The grid domains do not depend on the HFO engine, so these digests hold while the engine changes;
+HFO runs were compared the same way when the registry replaced the HFO branches (the digests of
+a 3-domain sweep, run files, team file and CSVs, were identical).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import numpy as np
+import pytest
+
+from hfo_sim import train
+from hfo_sim.experiment import sweep
+from hfo_sim.experiment.runner import Run
+
+CASES = {
+    "spread": ["--domain", "spread", "--method", "psaf", "adhoctd", "adhoctd-q", "multi-iql", "--budget", "inf", "3",
+               "--episodes", "200", "--eval-every", "100", "--eval-episodes", "10", "--seed", "2"],
+    "predator-prey": ["--domain", "predator-prey", "--method", "psaf", "adhoctd", "adhoctd-q", "multi-iql",
+                      "--budget", "inf", "3", "--episodes", "6", "--eval-every", "3", "--max-steps", "150",
+                      "--seed", "2"],
+}
+
+#: sha256 (first 16 hex digits) of each run's meta (timings aside) and arrays, at commit 97a660c.
+BEFORE = {
+    "predator-prey/adhoctd-q_b3/run_0000": "3c6b0997264ed68c",
+    "predator-prey/adhoctd-q_binf/run_0000": "4c95679d5d56a11e",
+    "predator-prey/adhoctd_b3/run_0000": "0d83de2625a740d1",
+    "predator-prey/adhoctd_binf/run_0000": "4a250a197825ccde",
+    "predator-prey/multi-iql_b3/run_0000": "bd2c992d0ab48a60",
+    "predator-prey/multi-iql_binf/run_0000": "8dda3a07b4a014d4",
+    "predator-prey/psaf_b3/run_0000": "0022d0c9aa90dc3f",
+    "predator-prey/psaf_binf/run_0000": "58fd88245b594ff9",
+    "spread/adhoctd-q_b3/run_0000": "d0f72000c7da5d09",
+    "spread/adhoctd-q_binf/run_0000": "eed812a6ff740c15",
+    "spread/adhoctd_b3/run_0000": "dea6f6286b158ace",
+    "spread/adhoctd_binf/run_0000": "db4e25dfb2c12048",
+    "spread/multi-iql_b3/run_0000": "5da60e41bf2d5a94",
+    "spread/multi-iql_binf/run_0000": "8d338bf94c56ac1e",
+    "spread/psaf_b3/run_0000": "8f9bfb589e2b31aa",
+    "spread/psaf_binf/run_0000": "256b7ea8770cf36d",
+}
+
+
+def digest(meta: dict, arrays: dict) -> str:
+    meta = dict(meta)
+    meta.pop("elapsed_s")
+    h = hashlib.sha256(json.dumps(meta, sort_keys=True).encode())
+    for k in sorted(arrays):
+        a = np.asarray(arrays[k])
+        h.update(k.encode())
+        h.update(str(a.dtype).encode())
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()[:16]
+
+
+@pytest.mark.parametrize("domain", sorted(CASES))
+def test_runs_give_the_run_files_they_gave_before(domain):
+    configs = train.configs_from_args(train.build_parser().parse_args(CASES[domain]))
+    got = {f"{domain}/{t.name}": digest(*Run(t.config, t.run, t.seed).execute()) for t in sweep.plan(configs, 1, 2)}
+    assert got == {k: v for k, v in BEFORE.items() if k.startswith(f"{domain}/")}
