@@ -61,15 +61,7 @@ class ChainCore(GridCore):
                 self._pos[i] = max(self._pos[i] - 1, 0)
             elif a == RIGHT:
                 self._pos[i] = min(self._pos[i] + 1, self.size - 1)
-        self.episode_cycles += 1
-        reward = 0.0
-        if all(p == self.size - 1 for p in self._pos):
-            self.done, self.status, reward = True, self.success_status, 1.0
-        elif self.episode_cycles >= self.max_steps:
-            self.done, self.status = True, "OUT_OF_TIME"
-        if self.step_hook is not None:
-            self.step_hook(self, actions, reward)
-        return reward, self.done, 1
+        return self._end_step(actions, all(p == self.size - 1 for p in self._pos), 0.0)
 
 
 #: The chain's registry entry (``hfo_sim.domains.register(CHAIN)`` adds it).

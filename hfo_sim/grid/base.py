@@ -29,6 +29,8 @@ N_ACTIONS = 5
 ACTION_NAMES = ("Stay", "Up", "Down", "Left", "Right")
 #: Cell displacement ``(dx, dy)`` of each action, indexed by action id.
 ACTION_DELTAS = ((0, 0), (0, 1), (0, -1), (-1, 0), (1, 0))
+#: The shared reward of the step that ends an episode in success (both domains: 1).
+SUCCESS_REWARD = 1.0
 #: Uniforms drawn from a core's generator at a time.
 UNIFORM_BLOCK = 4096
 
@@ -94,7 +96,7 @@ class GridCore(UniformStream):
     """Base of the grid cores: the random stream, the episode counters and what observers see.
 
     Subclasses set the class attributes below, call :meth:`_started` when an episode starts
-    and ``self._observed(actions, reward)`` after each step (only when ``step_hook`` is set).
+    and end every step with :meth:`_end_step`.
     """
 
     #: the domain's name (the registry's, docs/protocols.md) and its agents' names: ``<agent_prefix>_<i>``
@@ -122,6 +124,21 @@ class GridCore(UniformStream):
         self.episode_cycles = 0
         if self.step_hook is not None:
             self.step_hook(self, None, 0.0)
+
+    def _end_step(self, actions, success: bool, reward: float) -> tuple[float, bool, int]:
+        """Count the step; end the episode on success (reward ``SUCCESS_REWARD``) or at ``max_steps``
+        (``OUT_OF_TIME``); tell the observer; the step's ``(reward, done, 1)``."""
+        self.episode_cycles += 1
+        if success:
+            self.done = True
+            self.status = self.success_status
+            reward = SUCCESS_REWARD
+        elif self.episode_cycles >= self.max_steps:
+            self.done = True
+            self.status = "OUT_OF_TIME"
+        if self.step_hook is not None:
+            self.step_hook(self, actions, reward)
+        return reward, self.done, 1
 
     def cells(self) -> tuple[int, ...]:
         """The flat cell (``x + size * y``) of every body: the agents in index order, then ``extra_bodies``."""

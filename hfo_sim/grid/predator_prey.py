@@ -272,19 +272,7 @@ class PredatorPreyCore(GridCore):
                     pos[j] = t
         except TypeError:
             raise TypeError(f"actions must be ints in [0, {na}), got {list(actions)}") from None
-        self.episode_cycles += 1
-        if self._captured():
-            self.done = True
-            self.status = SUCCESS
-            reward = 1.0
-        else:
-            reward = 0.0
-            if self.episode_cycles >= self.max_steps:
-                self.done = True
-                self.status = "OUT_OF_TIME"
-        if self.step_hook is not None:
-            self.step_hook(self, actions, reward)
-        return reward, self.done, 1
+        return self._end_step(actions, self._captured(), 0.0)
 
 
 class PredatorPreyParallelEnv(GridParallelEnv):

@@ -180,19 +180,7 @@ class SpreadCore(GridCore):
         self._p0, self._p1 = p0, p1
         l1, l2 = self._l1, self._l2
         covered = (p0 == l1 or p1 == l1) + (p0 == l2 or p1 == l2)
-        self.episode_cycles += 1
-        if covered == 2:
-            self.done = True
-            self.status = SUCCESS
-            reward = 1.0
-        else:
-            reward = float(covered - 1)
-            if self.episode_cycles >= self.max_steps:
-                self.done = True
-                self.status = "OUT_OF_TIME"
-        if self.step_hook is not None:
-            self.step_hook(self, actions, reward)
-        return reward, self.done, 1
+        return self._end_step(actions, covered == 2, float(covered - 1))
 
 
 class SpreadParallelEnv(GridParallelEnv):
