@@ -13,7 +13,7 @@ the offense attacks the goal at x = +52.5 (posts at (52.5, -7.01) and
 =====  ==============================  ===========================================================
 index  name                            value
 =====  ==============================  ===========================================================
-0      able_to_kick                    +1 if the ball is within kickable distance (1.085 m), else -1
+0      able_to_kick                    +1 if the attacker can kick the ball (the caller's ``kickable``), else -1
 1      goal_centre_proximity           ``norm(dist(self, (52.5, 0)), 0, maxR)``; -1 at the goal centre
 2      goal_centre_angle               ``norm(atan2(0 - y, 52.5 - x), -pi, pi)`` (global angle)
 3      goal_opening_angle              ``norm(open, 0, pi)``; ``open`` from :func:`goal_opening_angle`
