@@ -47,6 +47,7 @@ import math
 
 import numpy as np
 
+from hfo_sim.checks import is_int
 from hfo_sim.constants import GOAL_HALF_WIDTH, KICKABLE_DISTANCE, MAX_R, PITCH_HALF_LENGTH
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "OPPONENT_BLOCK_HALF_WIDTH", "goal_opening_angle", "hfo_features",
@@ -173,7 +174,7 @@ def hfo_features(self_i: int, attackers: np.ndarray, kickable: bool, opponents: 
         raise ValueError(f"attackers must be an (n, 2) array of positions, got "
                          f"{getattr(attackers, 'shape', type(attackers).__name__)}")
     n = attackers.shape[0]
-    if not isinstance(self_i, (int, np.integer)) or isinstance(self_i, bool) or not 0 <= self_i < n:
+    if not is_int(self_i) or not 0 <= self_i < n:
         raise ValueError(f"self_i must be an attacker index in [0, {n - 1}], got {self_i!r}")
     if out is None:
         out = np.empty(N_FEATURES, dtype=np.float64)

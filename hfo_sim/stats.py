@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+from hfo_sim.checks import is_int
 
 #: z of the two-sided 95% normal interval, scipy.stats.norm.ppf(0.975).
 Z95 = 1.959963984540054
@@ -15,8 +15,7 @@ def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
 
     ``(p + z²/2n ± z sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n)`` with p = k/n.
     """
-    if isinstance(k, bool) or isinstance(n, bool) or not isinstance(k, (int, np.integer)) \
-            or not isinstance(n, (int, np.integer)):
+    if not (is_int(k) and is_int(n)):
         raise TypeError(f"k and n must be ints, got {type(k).__name__} and {type(n).__name__}")
     if n < 1 or not 0 <= k <= n:
         raise ValueError(f"wilson_interval needs n >= 1 and 0 <= k <= n, got k={k}, n={n}")

@@ -153,8 +153,9 @@ def test_every_value_in_range_on_random_scenes_including_extremes():
     assert far[1] == 1.0
 
 
-def test_feature_names():
-    assert FEATURE_NAMES[3] == "goal_opening_angle" and len(FEATURE_NAMES) == 6
+def test_every_feature_has_a_name():
+    f = hfo_features(0, np.array([[40.0, 0.0], [30.0, 5.0]]), True, np.array([[52.5, 0.0]]))
+    assert len(FEATURE_NAMES) == len(set(FEATURE_NAMES)) == f.shape[0]
 
 
 @pytest.mark.parametrize("bad", [

@@ -13,6 +13,8 @@ import time
 
 import numpy as np
 
+from hfo_sim.checks import check_int
+
 __all__ = ["bench_sim"]
 
 
@@ -24,8 +26,7 @@ def bench_sim(cycles: int = 50_000, seed: int = 0) -> dict:
     from hfo_sim.engine.trial import reset_field
     from hfo_sim.game import HFOGame
 
-    if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
-        raise ValueError(f"cycles must be a positive int, got {cycles!r}")
+    check_int("cycles", cycles, 1, type_error=ValueError)
     g = HFOGame(offense=3, seed=seed)
     rng = np.random.default_rng(seed + 1)
     g.reset()                                     # compiles (or loads) every kernel

@@ -2,6 +2,13 @@
 
 Registered as ``hfo_sim/HFO-v0`` (``gymnasium.make("hfo_sim/HFO-v0", offense=2)``).
 
+| | |
+|---|---|
+| Action Space | `Discrete(4)`: 0 SHOOT, 1 PASS_NEAR, 2 PASS_FAR, 3 DRIBBLE |
+| Observation Space | `Box(-1.0, 1.0, (6,), float64)`: the six HFO features of attacker 0 |
+| Rewards | +1 GOAL, -1 CAPTURED_BY_DEFENSE or OUT_OF_BOUNDS, 0 otherwise (at the end) |
+| import | `gymnasium.make("hfo_sim/HFO-v0")` (after `import hfo_sim`) |
+
 ## Description
 
 Half Field Offense (Hausknecht et al., 2016) on the simulator of
