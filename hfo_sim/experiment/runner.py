@@ -55,7 +55,7 @@ def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
     domain = domains.get(config.domain)
     rep = learners.make_representation(dict(domain.representation))
     cls = getattr(learners, LEARNERS[config.learner])
-    explore = domain.explore_probs[config.explore]
+    explore = domain.explore_probs.get(config.explore)   # a pick the domain does not name is uniform
     agents = [cls(n_actions, rep, alpha=config.alpha, gamma=config.gamma, lam=config.lam,
                   epsilon=config.epsilon, explore_probs=explore, tie_order=domain.tie_order, rng=rngs[i])
               for i in range(n_agents)]
