@@ -334,3 +334,26 @@ def test_load_errors(tmp_path):
         load_agent(tmp_path / "p.npz")
     with pytest.raises(ValueError, match="not a QLambda"):
         QLambda.load(path)
+
+
+@pytest.mark.parametrize("cls, rep, obs_fn", [
+    (SarsaLambda, OneDTiles(), lambda r: np.r_[1.0, r.uniform(-1, 1, 5)]),
+    (QLambda, TileCoding(4, n_tilings=4, memory_size=512), lambda r: r.uniform(-1, 1, 4)),
+])
+def test_state_dict_round_trips_without_a_file_and_is_a_snapshot(cls, rep, obs_fn):
+    from learners import from_state_dict
+
+    rng = np.random.default_rng(3)
+    ag = cls(4, rep, rng=np.random.default_rng(4))
+    _train(ag, rep, obs_fn, rng)
+    state = ag.state_dict()
+    probe = [rep.encode(obs_fn(rng)) for _ in range(30)]
+    before = [ag.q_values(s).tolist() for s in probe]
+    back = cls.from_state_dict(state)
+    assert type(from_state_dict(state)) is cls
+    _train(ag, rep, obs_fn, rng, episodes=5)                   # the original learns on; the snapshot does not
+    assert [back.q_values(s).tolist() for s in probe] == before
+    assert [back.n_visit(s) for s in probe] == [cls.from_state_dict(state).n_visit(s) for s in probe]
+    other = QLambda if cls is SarsaLambda else SarsaLambda
+    with pytest.raises(ValueError, match=f"not a {other.__name__}"):
+        other.from_state_dict(state)

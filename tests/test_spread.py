@@ -241,3 +241,16 @@ def test_benchmark_learner_loop_runs_the_protocol_shape():
     assert -1.0 <= out["spread_ars_first"] <= 1.0 and -1.0 <= out["spread_ars_last"] <= 1.0
     assert out == {**spread_run(episodes=300, eval_every=100, eval_episodes=10, seed=1),
                    "spread_run_s": out["spread_run_s"]}          # same seed, same learning
+
+
+def test_step_hook_sees_the_start_and_every_step():
+    core = SpreadCore(seed=1)
+    seen = []
+    core.step_hook = lambda c, actions, reward: seen.append((c.cells(), actions, reward, c.episode_cycles))
+    core.set_positions([(0, 0), (5, 5)])
+    core.step([4, 2])
+    core.step([1, 3])
+    n = core.size
+    assert seen == [((0, 5 * n + 5), None, 0.0, 0), ((1, 4 * n + 5), [4, 2], -1.0, 1),
+                    ((n + 1, 4 * n + 4), [1, 3], 1.0, 2)]
+    assert core.status == "COVERED" and core.done

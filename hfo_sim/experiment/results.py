@@ -111,7 +111,7 @@ def write_run(path: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
 
 def read_run(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     """Read a run file; raise ValueError naming the file if it is not a complete run file of this format."""
-    from learners.persistence import read_npz
+    from learners.npz import read_npz
 
     path = Path(path)
     arrays = read_npz(path, "run file")
