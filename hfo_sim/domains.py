@@ -12,8 +12,10 @@ The values are the PSAF paper's protocols (docs/protocols.md), its learners
 implementation's exploration, tie order and asking conditions; the domain facts are in
 docs/hfo.md and docs/grid.md.
 
-This module is data: it imports no core, learner or strategy (a core is named by its import
-path and loaded by :meth:`Domain.core_class` on first use).
+This module is data: it imports no learner or strategy, and names each core by its import path
+(loaded by :meth:`Domain.core_class` on first use, so the HFO engine loads only when a game is
+made); it reads the grid modules' own defaults (sizes, limits, success statuses, names) so that
+each of those facts stays in its core.
 """
 
 from __future__ import annotations
@@ -286,7 +288,7 @@ register(Domain(
 ))
 
 register(Domain(
-    name="predator-prey",
+    name=predator_prey.PredatorPreyCore.name,
     core="hfo_sim.grid.predator_prey:PredatorPreyCore",
     label="Predator-Prey",
     description="4 predators chase a prey on a torus (docs/grid.md)",
@@ -308,7 +310,7 @@ register(Domain(
 ))
 
 register(Domain(
-    name="spread",
+    name=spread.SpreadCore.name,
     core="hfo_sim.grid.spread:SpreadCore",
     label="Spread",
     description="2 agents cover 2 landmarks (docs/grid.md)",

@@ -66,7 +66,7 @@ class ChainCore(GridCore):
 
 #: The chain's registry entry (``hfo_sim.domains.register(CHAIN)`` adds it).
 CHAIN = Domain(
-    name="chain",
+    name=ChainCore.name,
     core=ChainCore,
     label="Chain",
     description="2 walkers reach the end of a 1-D chain",
