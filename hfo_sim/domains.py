@@ -28,12 +28,14 @@ from types import MappingProxyType
 from hfo_sim.constants import DEFAULT_ATTACKERS, FRAMES_PER_TRIAL, MAX_ATTACKERS, MIN_ATTACKERS, Action, Status
 from hfo_sim.grid import predator_prey, spread
 
-__all__ = ["Domain", "Metric", "Protocol", "Setting", "MEASURES", "BLOCK_MEASURES", "PAPER_LEARNING",
+__all__ = ["Domain", "Metric", "Protocol", "Setting", "ASK_CONDITIONS", "MEASURES", "BLOCK_MEASURES", "PAPER_LEARNING",
            "register", "unregister", "get", "names", "make_domain", "representation_spec", "domain_setting",
            "metric_range", "HFO_REFERENCE_EXPLORE", "HFO_REFERENCE_TIE_ORDER"]
 
 #: How a metric is measured over a set of episodes (docs/protocols.md, "Metrics").
 MEASURES = ("success_percentage", "success_cycles", "episode_cycles", "discounted_reward")
+#: The asking conditions a domain may have: the reference HFO implementation's, or none (docs/advising.md).
+ASK_CONDITIONS = ("reference", "none")
 #: The measures a protocol may take over blocks of training episodes (``eval_episodes = 0``).
 BLOCK_MEASURES = frozenset({"episode_cycles"})
 #: The paper's learning parameters, the same in its three domains (docs/learners.md).
@@ -161,8 +163,8 @@ class Domain:
                              "must be one of its defaults")
         if self.explore not in self.explore_probs:
             raise ValueError(f"domain {self.name!r}: explore {self.explore!r} is not one of its explore_probs")
-        if self.ask_conditions not in ("reference", "none"):
-            raise ValueError(f"domain {self.name!r}: ask_conditions must be 'reference' or 'none'")
+        if self.ask_conditions not in ASK_CONDITIONS:
+            raise ValueError(f"domain {self.name!r}: ask_conditions must be one of {', '.join(ASK_CONDITIONS)}")
 
     # -- the core --------------------------------------------------------------------------------
     def core_class(self):

@@ -29,7 +29,8 @@ from .cli import EXIT_FAILED, EXIT_INTERRUPTED, Parser, UsageError, check_output
     one_line, plural, run_main
 from . import domains
 from .experiment import results
-from .experiment.config import DEFAULT_DOMAIN, LEARNERS, METHODS, RunConfig, budget_str, parse_budget, protocol_config
+from .experiment.config import (DEFAULT_DOMAIN, LEARNERS, METHODS, SELECTIONS, RunConfig, budget_str, parse_budget,
+                                protocol_config)
 
 PROG = "hfo_sim.train"
 RECORD_CHOICES = ("none", "goals", "eval", "all")
@@ -49,7 +50,7 @@ CONFIG_FLAGS = ("domain", "method", "budget", "runs", "seed", "episodes", "eval_
                 "max_steps")
 #: Defaults of the configuration flags that come from no domain's protocol.
 FLAG_DEFAULTS = {"domain": DEFAULT_DOMAIN, "method": [METHODS[0]], "budget": [math.inf], "runs": 1, "seed": 0,
-                 "selection": "random"}
+                 "selection": SELECTIONS[0]}
 
 
 def domain_settings() -> dict:
@@ -168,9 +169,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--explore", choices=explores, default=None,
                    help="exploratory pick: uniform, or HFO's reference SHOOT/DRIBBLE 1/3, passes 1/6 (default: "
                         f"{_per_domain(lambda d: d.explore)})")
-    p.add_argument("--selection", choices=("random", "confident"), default=None,
+    p.add_argument("--selection", choices=SELECTIONS, default=None,
                    help="PSAF's Γ when several sharers send a value for one action (default: random, as in the paper)")
-    p.add_argument("--ask-conditions", choices=("reference", "none"), default=None,
+    p.add_argument("--ask-conditions", choices=domains.ASK_CONDITIONS, default=None,
                    help="reference: ask only after the first finished episode and once per state per episode, as the "
                         "reference HFO implementation does; none: ask at every decision (default: "
                         f"{_per_domain(lambda d: d.ask_conditions)})")

@@ -15,7 +15,7 @@ import math
 import zlib
 from dataclasses import dataclass, field
 
-from advising import STRATEGIES
+from advising import SELECTIONS, STRATEGIES
 from hfo_sim import domains
 
 #: The advising methods, in the report's order (advising's own names).
@@ -49,7 +49,7 @@ class RunConfig:
     v_a: float = _DEFAULT.v_a
     v_b: float = _DEFAULT.v_b
     explore: str = "uniform"            # a key of the domain's explore_probs (HFO: also "reference")
-    selection: str = "random"           # PSAF's Γ: "random" or "confident"
+    selection: str = SELECTIONS[0]      # PSAF's Γ: "random" (the paper's) or "confident"
     ask_after_first_episode: bool = False
     ask_once_per_state: bool = False
     domain_options: tuple = field(default=())   # sorted (name, value) pairs passed to the domain
