@@ -408,3 +408,22 @@ def test_info_cycles_is_the_cycles_of_the_step_as_the_readme_says():
     before = env.game.episode_cycles
     _, _, term, trunc, info = env.step(int(Action.DRIBBLE))
     assert info["cycles"] == env.game.episode_cycles - before > 0
+
+
+# --- PettingZoo conventions: versioned modules, the AEC env, state() in state_space ------------------
+
+@pytest.mark.parametrize("name", ["hfo_v0", "predator_prey_v0", "spread_v0"])
+def test_versioned_modules_offer_the_aec_env_and_a_global_state(name):
+    import importlib
+
+    from pettingzoo.test import api_test
+
+    mod = importlib.import_module(f"hfo_sim.envs.{name}")
+    assert "| Observation Shape |" in mod.__doc__ and "| State Shape |" in mod.__doc__
+    api_test(mod.env(), num_cycles=40)
+    par = mod.parallel_env()
+    obs, _ = par.reset(seed=0)
+    state = par.state()
+    assert par.state_space.contains(state)
+    firsts = [o["observation"] if isinstance(o, dict) else o for o in obs.values()]
+    np.testing.assert_array_equal(state, np.concatenate(firsts))      # the agents' observations, in order
