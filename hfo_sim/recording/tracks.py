@@ -46,7 +46,6 @@ class HFOTrack:
     success = Status.GOAL.name
 
     def __init__(self, game):
-        self.shape = (game.n_agents, None)
         n = game.n_agents
         m = n + 1
         self.n = n
@@ -246,7 +245,6 @@ class GridTrack:
     def __init__(self, core):
         self.n = core.n_agents
         self.size = core.size
-        self.shape = (core.n_agents, core.size)
         self.domain = core.name
         self.success = core.success_status
         self.prefix = core.agent_prefix
