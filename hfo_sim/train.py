@@ -244,7 +244,7 @@ def configs_from_args(args) -> list[RunConfig]:
 
 def package_versions() -> dict:
     out = {"python": platform.python_version()}
-    for name in ("hfo_sim", "numpy", "pymunk", "gymnasium", "pettingzoo", "rerun-sdk", "scipy", "matplotlib"):
+    for name in ("hfo_sim", "numpy", "numba", "gymnasium", "pettingzoo", "rerun-sdk", "scipy", "matplotlib"):
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
