@@ -44,7 +44,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from hfo_sim.constants import REWARD, Action, Status
+from hfo_sim.checks import check_int
+from hfo_sim.constants import (DEFAULT_ATTACKERS, FRAMES_PER_TRIAL, MAX_ATTACKERS, MIN_ATTACKERS, N_BALL_ACTIONS,
+                               REWARD, UNTOUCHED_TIME, Action, Status)
 from hfo_sim.engine import params as EP
 from hfo_sim.engine import play as _play
 from hfo_sim.engine.rng import seed_stream
@@ -52,7 +54,7 @@ from hfo_sim.engine.server import server_cycle
 from hfo_sim.engine.state import Batch
 from hfo_sim.engine.trial import reset_field
 from hfo_sim.features import hfo_features
-from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, Turn, check_command, keeper_name
+from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, check_command, keeper_name
 
 __all__ = ["HFOGame", "KeeperError", "MACRO_KICKS"]
 
@@ -64,18 +66,8 @@ _DECISIONS = ("cycle", "macro")
 MAX_RUN_CYCLES = 10_000          # cycles one step may run without a decision (a trial ends long before)
 
 
-def _check_int(name: str, v, lo: int, hi: int | None = None) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
-    v = int(v)
-    if v < lo or (hi is not None and v > hi):
-        allowed = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
-        raise ValueError(f"{name} must be {allowed}, got {v}")
-    return v
-
-
 def _check_seed(seed):
-    return None if seed is None else _check_int("seed", seed, 0)
+    return None if seed is None else check_int("seed", seed, 0)
 
 
 def _is_engine_goalie(keeper) -> bool:
@@ -93,13 +85,17 @@ class HFOGame:
     set, is called after every cycle.
     """
 
-    def __init__(self, offense: int = 3, keeper=None, frames_per_trial: int = 200, untouched_time: int = 100,
-                 noise: bool = True, offense_on_ball: bool = False, seed: int | None = None,
-                 decisions: str = "cycle"):
-        self.n_agents = _check_int("offense", offense, 1, 4)
-        self.n_actions = 4
-        self.frames_per_trial = _check_int("frames_per_trial", frames_per_trial, 1)
-        self.untouched_time = _check_int("untouched_time", untouched_time, 1)
+    #: the domain's self-description (as the grid cores give theirs)
+    name = "hfo"
+    success_status = Status.GOAL.name
+
+    def __init__(self, offense: int = DEFAULT_ATTACKERS, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL,
+                 untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False,
+                 seed: int | None = None, decisions: str = "cycle"):
+        self.n_agents = check_int("offense", offense, MIN_ATTACKERS, MAX_ATTACKERS)
+        self.n_actions = N_BALL_ACTIONS
+        self.frames_per_trial = check_int("frames_per_trial", frames_per_trial, 1)
+        self.untouched_time = check_int("untouched_time", untouched_time, 1)
         for name, v in (("noise", noise), ("offense_on_ball", offense_on_ball)):
             if not isinstance(v, bool):
                 raise TypeError(f"{name} must be a bool, got {type(v).__name__}")
@@ -196,6 +192,11 @@ class HFOGame:
             act = self.current_action[j] if j < n else None
             out.append((int(j) if j < n else -1, act, float(pl["kick_ax"][j]), float(pl["kick_ay"][j])))
         return out
+
+    @property
+    def commitments(self) -> tuple:
+        """decisions="macro": each attacker's (Action, kicks left) it is committed to, or None (read-only)."""
+        return tuple(None if c is None else (_ACTIONS[c[0]], c[1]) for c in self._commit)
 
     @property
     def episode_cycles(self) -> int:
