@@ -49,8 +49,8 @@ Fullstate: every opponent is seen this cycle (posCount 0, body known), so the
 ``posCount() >= 8`` / ghost / ``bodyCount() <= 1`` branches always take the "known"
 side. Nobody tackles in HFO's engine (``isTackling()`` false). Keepaway mode is off.
 
-Checked bit for bit against librcsc itself on random scenes (tests/engine/test_kicking.py,
-tests/engine/make_kicking_reference.py), the table order included.
+Checked bit for bit against librcsc's own answers on random scenes, the table order
+included (tests/engine/test_kicking.py, data in tests/engine/kicking_reference.json).
 """
 
 from __future__ import annotations

@@ -6,7 +6,6 @@ Two kinds of checks:
   librcsc HFO pins answered for them (KickTable::simulate, Body_SmartKick, Body_KickOneStep,
   Body_StopBall, Body_HoldBall2008, Body_ClearBall2009, with and without the server's
   noise parameters), the order of its 72 kick tables and calc_max_velocity samples;
-  regenerate with ``tests/engine/make_kicking_reference.py``;
 - physics: the commands played through the server cycle (noise off) do what the source
   says they do, and hand-computed values of the source's formulas.
 """
