@@ -7,18 +7,21 @@ query ball point, interpolates the players' positions linearly inside the triang
 that contains it; outside the triangulation it answers the positions of the sample
 whose ball is nearest.
 
-Data. ``hfo_sim/engine/data/formations-dt/*.conf`` are verbatim copies of the
-formation files of LARG/HFO ``bin/teams/base/config/formations-dt/`` (HFO's
-``Teams.Agent2d`` and ``Trainer.launch_agent`` start every agent2d player with
-``--config_dir <...>/config/formations-dt``), one file for each formation
-``Strategy::read`` (HFO ``src/strategy.cpp``) loads: the 8 ``DelaunayTriangulation``
-ones (kernel ids ``FORMATION_*`` below) and the 5 ``Static`` ones (set plays only;
-parsed, not in the kernel tables). ``goalie-formation.conf`` of that directory is
-loaded by nothing in HFO and is not copied.
+Data. ``hfo_sim/engine/data/formations.npz`` holds, in this project's own format, the
+samples of the formations of agent2d's base team that HFO plays (LARG/HFO
+``bin/teams/base/config/formations-dt/``: HFO's ``Teams.Agent2d`` and
+``Trainer.launch_agent`` start every agent2d player with ``--config_dir
+<...>/config/formations-dt``): one entry per formation ``Strategy::read`` (HFO
+``src/strategy.cpp``) loads, named after its file: the 8 ``DelaunayTriangulation`` ones
+(kernel ids ``FORMATION_*`` below; role names, symmetry numbers, sample balls and the 11
+players of each sample, as librcsc stores them after reading) and the 5 ``Static`` ones
+(set plays only; not in the kernel tables). :func:`load_formation` reads an entry;
+:func:`parse_formation` reads a formation file in librcsc's text format (e.g. one of
+your own, or what :func:`format_formation` writes).
 
-At import time this module parses the files as librcsc does
-(``Formation::read`` -> ``FormationDT::readV2`` -> ``SampleDataSet::read``:
-coordinates rounded to 0.01 by ``rint``), and rebuilds librcsc's own triangulation by
+The text reader follows librcsc (``Formation::read`` -> ``FormationDT::readV2`` ->
+``SampleDataSet::read``: coordinates rounded to 0.01 by ``rint``). At import time this
+module loads the shipped formations and rebuilds librcsc's own triangulation by
 running a Python port of its incremental algorithm (``DelaunayTriangulation::compute``:
 a super triangle, point insertion, edge flips; ``FormationDT::train``). The port
 reproduces librcsc's triangles, their ids (which fix the search order) and each
@@ -56,7 +59,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "formations-dt")
+DATA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "formations.npz")
 
 # --------------------------------------------------------------------------- constants of the source
 
@@ -243,6 +246,46 @@ def parse_formation(path):
             raise ValueError(f"{path}: bad symmetry of player {i + 1}")
     return FormationData(method, version, tuple(role_names), tuple(symmetry), balls, players,
                          tuple(constraints))
+
+
+def format_formation(d):
+    """The text of formation ``d`` (a :data:`FormationData`) in the format :func:`parse_formation` reads:
+    librcsc's ``DelaunayTriangulation`` version 2 (roles, samples, constraints) or ``Static``."""
+    num = lambda v: repr(float(v))    # noqa: E731  (shortest text that reads back to the same float)
+    if d.method == "Static":
+        lines = [f"Formation Static {d.version}" if d.version else "Formation Static"]
+        lines += [f"{u + 1} {d.role_names[u]} {num(x)} {num(y)}" for u, (x, y) in enumerate(d.players)]
+        return "\n".join(lines) + "\n"
+    lines = [f"Formation {d.method} {d.version}", "Begin Roles"]
+    lines += [f"{u + 1} {d.role_names[u]} {d.symmetry[u]}" for u in range(11)]
+    lines += ["End Roles", f"Begin Samples 2 {len(d.balls)}"]
+    for i, (bx, by) in enumerate(d.balls):
+        lines += [f"----- {i} -----", f"Ball {num(bx)} {num(by)}"]
+        lines += [f"{u + 1} {num(x)} {num(y)}" for u, (x, y) in enumerate(d.players[i])]
+    lines.append("End Samples")
+    if d.constraints:
+        lines.append(f"Begin Constraints {len(d.constraints)}")
+        lines += [f"{a} {b}" for a, b in d.constraints]
+        lines.append("End Constraints")
+    lines.append("End")
+    return "\n".join(lines) + "\n"
+
+
+def load_formation(name, path=DATA_FILE):
+    """The shipped formation ``name`` (a file name of :data:`DT_FILES` or :data:`STATIC_FILES`) as a
+    :data:`FormationData`, read from ``formations.npz``."""
+    key = name[:-5] if name.endswith(".conf") else name
+    with np.load(path) as z:
+        if f"{key}.method" not in z.files:
+            raise KeyError(f"no formation {name!r} in {path}")
+        method, version = str(z[f"{key}.method"]), int(z[f"{key}.version"])
+        roles = tuple(str(r) for r in z[f"{key}.roles"])
+        players = np.array(z[f"{key}.players"], dtype=np.float64)
+        if method == "Static":
+            return FormationData(method, version, roles, None, None, players, ())
+        return FormationData(method, version, roles, tuple(int(v) for v in z[f"{key}.symmetry"]),
+                             np.array(z[f"{key}.balls"], dtype=np.float64), players,
+                             tuple((int(a), int(b)) for a, b in z[f"{key}.constraints"]))
 
 
 def _read_static(src, path, version):
@@ -636,8 +679,8 @@ def build_triangulation(balls):
 # --------------------------------------------------------------------------- tables for the kernel
 
 def _load_all():
-    data = [parse_formation(os.path.join(DATA_DIR, name)) for name in DT_FILES]
-    static = {name: parse_formation(os.path.join(DATA_DIR, name)) for name in STATIC_FILES}
+    data = [load_formation(name) for name in DT_FILES]
+    static = {name: load_formation(name) for name in STATIC_FILES}
     tris = [build_triangulation(d.balls) for d in data]
     nf = len(data)
     vmax = max(len(t.vertices) for t in tris)

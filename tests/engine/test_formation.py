@@ -51,8 +51,26 @@ def test_parser_reads_every_formation_file_strategy_loads():
     assert not F.formation_is_side_type(F.FORMATION_OFFENSE, 11) and not F.formation_is_symmetry_type(F.FORMATION_OFFENSE, 11)
 
 
+def _write(path, text):
+    path.write_text(text)
+    return str(path)
+
+
+def test_written_formations_read_back_as_shipped(tmp_path):
+    for name, d in [*zip(F.DT_FILES, F.DT_FORMATIONS), *F.STATIC_FORMATIONS.items()]:
+        back = F.parse_formation(_write(tmp_path / name, F.format_formation(d)))
+        assert back.method == d.method and back.role_names == d.role_names and back.symmetry == d.symmetry
+        assert np.array_equal(back.players, d.players) and back.constraints == d.constraints, name
+        if d.balls is not None:
+            assert np.array_equal(back.balls, d.balls), name
+    with pytest.raises(KeyError, match="no formation"):
+        F.load_formation("goalie-formation.conf")
+
+
 def test_parser_rejects_what_librcsc_rejects(tmp_path):
-    src = open(os.path.join(F.DATA_DIR, "kickin-our-formation.conf")).read()
+    src = F.format_formation(F.DT_FORMATIONS[F.FORMATION_KICKIN_OUR])
+    assert np.array_equal(F.parse_formation(_write(tmp_path / "same.conf", src)).players,
+                          F.DT_FORMATIONS[F.FORMATION_KICKIN_OUR].players)
     bad = {
         "no_end_samples": src.replace("End Samples", "End Sample"),
         "wrong_index": src.replace("----- 3 -----", "----- 4 -----", 1),
