@@ -290,16 +290,26 @@ def viewer_failure(log: str, exc: BaseException) -> str:
     return f"the headless viewer failed ({detail}); {VULKAN_HINT} and a working rerun installation"
 
 
+def screenshot_target(eps: list[dict], goals: list[dict], cycle: int | None) -> dict | None:
+    """The episode a screenshot shows: the one whose cycles hold ``cycle``, else (no cycle, or one between
+    episodes) the first goal, else the first episode; None when nothing is recorded."""
+    if cycle is not None:
+        for e in eps:
+            if int(e["start"]) <= cycle <= int(e["end"]):
+                return e
+    return goals[0] if goals else (eps[0] if eps else None)
+
+
 def screenshot(path, out, cycle: int | None = None, width: int = 1920, height: int = 1080) -> int:
-    """Render the recording at ``cycle`` (default: 3 cycles before the first goal's end) in a headless
+    """Render the recording at ``cycle`` (default: 3 cycles before the first goal's end), its episode
+    selected in the time panel (:func:`screenshot_target`), in a headless
     viewer and save a PNG to ``out``; returns the cycle shown. Needs a Vulkan adapter (a GPU or
     Mesa's lavapipe software rasterizer); without one ScreenshotError says so in one line (the
     viewer's own output, a Rust panic, is not shown)."""
     import time
 
     eps = read_episodes(path)
-    goals = success_episodes(path, eps)
-    target = goals[0] if goals else (eps[0] if eps else None)
+    target = screenshot_target(eps, success_episodes(path, eps), cycle)
     if target is None:
         raise RecordingError(f"{path} holds no recorded episode")
     if cycle is None:
@@ -349,7 +359,8 @@ def build_parser():
                    help="render the first goal in a headless viewer and save it as PNG (needs Vulkan, e.g. lavapipe)")
     p.add_argument("--at", type=int_in_range("--at", 0), default=None, metavar="CYCLE",
                    help="with --screenshot: the cycle to show, 0 to the recording's last (on the 'cycle' "
-                        "timeline); default: 3 before the first goal's end")
+                        "timeline; --list prints each episode's range), its episode selected; default: 3 "
+                        "before the first goal's end")
     return p
 
 

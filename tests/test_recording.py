@@ -527,6 +527,18 @@ def test_screenshot_drives_a_headless_viewer_to_the_goal(all_file, tmp_path, mon
     assert times == [("time", "cycle", goal["end"] - 3, "paused", "S")]
 
 
+def test_screenshot_selects_the_episode_holding_the_cycle():
+    eps = [{"start": 0, "end": 40, "outcome": "CAPTURED_BY_DEFENSE"}, {"start": 50, "end": 90, "outcome": "GOAL"},
+           {"start": 100, "end": 160, "outcome": "GOAL"}]
+    goals = eps[1:]
+    assert replay.screenshot_target(eps, goals, 120) is eps[2]       # a later goal, by its cycle
+    assert replay.screenshot_target(eps, goals, 10) is eps[0]
+    assert replay.screenshot_target(eps, goals, 45) is eps[1]        # between episodes: the first goal
+    assert replay.screenshot_target(eps, goals, None) is eps[1]
+    assert replay.screenshot_target(eps[:1], [], None) is eps[0]
+    assert replay.screenshot_target([], [], None) is None
+
+
 def test_grid_recording_predator_prey_all_mode(tmp_path):
     from hfo_sim.grid.predator_prey import PredatorPreyCore
 
