@@ -129,7 +129,9 @@ class HFOGame:
         self._fields = self._batch.arrays
         self._mirrors = self._mirror.arrays
         self._requested = np.full(n, _MOVE, dtype=np.int64)
-        self._dec_buf = np.empty(n, dtype=np.int64)
+        self._dec_buf = np.empty(n + 1, dtype=np.int64)   # count, then the attackers (play.run_to_decision)
+        self._dec_cache = None                   # the engine's deciders of cycle _dec_time (cleared by every change)
+        self._dec_time = -1
         self._commit = [None] * n                # decisions="macro": (action, kicks left)
         self._view = KeeperView(attackers=np.zeros((n, 2)), attacker_velocities=np.zeros((n, 2)))
         self.cycle_hook = None
@@ -223,6 +225,7 @@ class HFOGame:
         seed_stream(self._batch.game[0]["rng"], int(self._rng.integers(0, 2 ** 63)))
 
     def _begin(self) -> None:
+        self._dec_cache = None
         self.done = False
         self.status = Status.IN_GAME
         self.reward = 0.0
@@ -311,8 +314,15 @@ class HFOGame:
         return bool(self.kick_ok[i])
 
     def _engine_deciders(self) -> list[int]:
-        n = _play.deciders(self._f, self._dec_buf)
-        return [int(i) for i in self._dec_buf[:n]]
+        t = int(self._game["time"][0])
+        if self._dec_cache is None or self._dec_time != t:
+            n = _play.deciders(self._f, self._dec_buf[1:])
+            self._cache_deciders(n, t)
+        return list(self._dec_cache)
+
+    def _cache_deciders(self, n: int, t: int) -> None:
+        self._dec_cache = [int(i) for i in self._dec_buf[1:1 + n]]
+        self._dec_time = t
 
     def deciders(self) -> list[int]:
         """Attackers whose decision is due this cycle (empty when the trial is over).
@@ -395,6 +405,7 @@ class HFOGame:
         return req
 
     def _after_cycle(self) -> None:
+        self._dec_cache = None
         if self.decisions == "macro":
             ko = self.kick_ok
             for i, c in enumerate(self._commit):
@@ -422,8 +433,9 @@ class HFOGame:
             if slow:
                 self._cycle(req)
             else:
-                _play.run_to_decision(self._fields, self._mirrors, 0, req, MAX_RUN_CYCLES)
+                _play.run_to_decision(self._fields, self._mirrors, 0, req, MAX_RUN_CYCLES, self._dec_buf)
                 self._after_cycle()
+                self._cache_deciders(int(self._dec_buf[0]), int(self._game["time"][0]))
             first = False
             if self.done or self.deciders():
                 return

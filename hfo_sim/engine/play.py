@@ -156,20 +156,22 @@ def deciders(f, out):
 
 
 @njit(cache=True)
-def run_to_decision(fields, mirrors, b, requested, max_cycles):
+def run_to_decision(fields, mirrors, b, requested, max_cycles, dec_out):
     """Play field b: one cycle with ``requested`` actions, then MOVE cycles until someone can decide or the end.
 
-    Returns the number of cycles played (at most ``max_cycles``).
+    Returns the number of cycles played (at most ``max_cycles``). ``dec_out`` (n_off + 1 ints)
+    receives the deciders of the cycle reached (:func:`deciders`): their count, then the attackers.
     """
     f = Field(fields[0][b], fields[1][b], fields[2][b], fields[3][b], fields[4][b], fields[5][b])
     m = Field(mirrors[0][b], mirrors[1][b], mirrors[2][b], mirrors[3][b], mirrors[4][b], mirrors[5][b])
-    out = np.empty(f.game.n_off, dtype=np.int64)
+    out = dec_out[1:]
     moves = np.full(f.game.n_off, MOVE, dtype=np.int64)
     play_cycle(f, m, requested)
     played = 1
     while f.game.status == 0 and played < max_cycles and deciders(f, out) == 0:
         play_cycle(f, m, moves)
         played += 1
+    dec_out[0] = deciders(f, out)
     return played
 
 
