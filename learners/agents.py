@@ -20,6 +20,8 @@ uses them (docs/learners.md; alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
   every trace until the episode ends) is dropped.  Linear: a buffer with one entry
   ``(tile * n_actions + a, coefficient)`` per visit and active tile (accumulating traces are
   the sum of these); an entry is dropped once its coefficient is below the threshold.
+  The linear inner loops (``Q(s, .)`` and the trace update) run in :mod:`learners.kernels`,
+  in numpy's own order, so the results are the numpy formulas' to the last bit.
 * epsilon-greedy: with probability epsilon a random action drawn from ``explore_probs``
   (default uniform over **all** actions, the greedy one included -- the textbook rule);
   otherwise greedy.  Greedy ties: uniformly random in training; in evaluation
@@ -48,7 +50,7 @@ from bisect import bisect_right
 import numpy as np
 
 from .npz import from_json, npz_bytes, pack_keys, read_npz, to_json, unpack_keys
-from .representation import _check_positive_int, make_representation
+from .representation import _check_positive_int, _kernels, make_representation
 
 __all__ = ["SarsaLambda", "QLambda", "ALGORITHMS", "DEFAULT_TRACE_THRESHOLD", "STATE_FORMAT", "STATE_VERSION",
            "from_state_dict"]
@@ -127,6 +129,7 @@ class _TDLambda:
             self._wflat = self.weights.reshape(-1)
             self._step = self.alpha / n_active
             self._qc_state = self._qc_val = None  # cache of the last Q(state, .); cleared on writes
+            self._qbuf = np.empty(n, dtype=np.float64)
         else:
             self.table: dict = {}
             self._step = self.alpha
@@ -143,7 +146,8 @@ class _TDLambda:
         if self.linear:
             if state is self._qc_state:  # act(s') then update(s, a, r, s', a'): computed once
                 return self._qc_val
-            q = self.weights.take(state.tiles, axis=0).sum(axis=0).tolist()
+            _kernels().q_sum(self.weights, state.tiles, self._qbuf)   # = weights.take(tiles, axis=0).sum(axis=0)
+            q = self._qbuf.tolist()
             self._qc_state, self._qc_val = state, q
             return q
         return self.table.get(state.key, self._zero)
@@ -274,14 +278,12 @@ class _TDLambda:
             coef = self._tcoef
             coef[t1:t1 + n_new] = 1.0
             t1 += n_new
-            c = coef[t0:t1]
-            np.add.at(self._wflat, tidx[t0:t1], step * c)
+            # np.add.at(wflat, tidx[t0:t1], step * coef[t0:t1]); coef[t0:t1] *= decay; drop the prefix < thr
+            dead = _kernels().trace_step(self._wflat, tidx, coef, t0, t1, step, decay, thr)
             if decay == 0.0:
                 self._t0 = self._t1 = 0
                 return
-            c *= decay
-            if c[0] < thr:
-                t0 += int(np.searchsorted(c, thr))
+            t0 += dead
             if t0 == t1:
                 t0 = t1 = 0
             self._t0, self._t1 = t0, t1

@@ -36,6 +36,13 @@ RANGE_TOLERANCE = 1e-9
 _MASK64 = (1 << 64) - 1
 
 
+def _kernels():
+    """:mod:`learners.kernels` (numba), imported on first use so that importing learners loads no numba."""
+    from . import kernels
+
+    return kernels
+
+
 class State(NamedTuple):
     """A discretised observation: ``key`` for counters / Q dicts, ``tiles`` the active features."""
 
@@ -291,6 +298,7 @@ class TileCoding:
         self._tiling_term = (np.arange(T, dtype=np.uint64) * np.uint64(mult[0])).view(np.int64)
         self._mem = np.uint64(self.memory_size)
         self._s32 = np.uint64(32)
+        self._ids = np.empty(T, dtype=np.int64)
 
     @property
     def spec(self) -> dict:
@@ -328,9 +336,18 @@ class TileCoding:
                 if not (lo - RANGE_TOLERANCE <= v <= hi + RANGE_TOLERANCE):
                     raise _range_error(d, v, lo, hi)
             x = np.clip(x, lo, hi)
-        h = (self._coords(x) @ self._mult + self._tiling_term).view(np.uint64)
-        t = tuple((((h >> self._s32) * self._mem) >> self._s32).tolist())
+        ids = self._ids
+        _kernels().tile_ids(x, lo, self._scale, self._disp, -1 if self._shift is None else self._shift, self.n_tilings,
+                       self._mult, self._tiling_term, self._mem, ids)
+        t = tuple(ids.tolist())
         return State(t, t)
+
+    def tile_ids_reference(self, obs) -> tuple:
+        """The tile ids of an in-range observation by the class docstring's formula in numpy (what
+        :meth:`encode` computes with :func:`learners.kernels.tile_ids`; the tests compare them)."""
+        x = np.clip(_float_vector(obs, self.n_dims, "TileCoding"), self.low, self.high)
+        h = (self._coords(x) @ self._mult + self._tiling_term).view(np.uint64)
+        return tuple((((h >> self._s32) * self._mem) >> self._s32).tolist())
 
 
 _KINDS = {"tabular": Tabular, "one_d_tiles": OneDTiles, "tile_coding": TileCoding}
