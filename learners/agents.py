@@ -271,15 +271,11 @@ class _TDLambda:
                 coef_buf[:live] = self._tcoef[t0:t1]
                 self._tidx, self._tcoef = idx_buf, coef_buf
                 t0, t1 = 0, live
-            tidx = self._tidx
-            tidx[t1:t1 + n_new] = s.tiles
-            tidx[t1:t1 + n_new] *= self.n_actions
-            tidx[t1:t1 + n_new] += a
-            coef = self._tcoef
-            coef[t1:t1 + n_new] = 1.0
-            t1 += n_new
+            # tidx[t1:t1 + n_new] = tiles * n_actions + a; coef[t1:t1 + n_new] = 1; t1 += n_new;
             # np.add.at(wflat, tidx[t0:t1], step * coef[t0:t1]); coef[t0:t1] *= decay; drop the prefix < thr
-            dead = _kernels().trace_step(self._wflat, tidx, coef, t0, t1, step, decay, thr)
+            dead = _kernels().trace_step(self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles, a, self.n_actions,
+                                         step, decay, thr)
+            t1 += n_new
             if decay == 0.0:
                 self._t0 = self._t1 = 0
                 return

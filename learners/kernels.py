@@ -7,8 +7,9 @@ random inputs. Every loop runs in the order numpy's does, so the float results a
 - :func:`tile_ids`: the hashed tile ids of one observation (integer arithmetic modulo 2**64);
 - :func:`q_sum`: ``Q(s, .) = sum over the active tiles of w[tile, .]``, added tile by tile from the
   first (numpy's ``take(...).sum(axis=0)`` reduces the rows in that order);
-- :func:`trace_step`: ``w[idx] += step * coef`` entry by entry in buffer order (``np.add.at``), then
-  the decay of the coefficients and the count of entries that fell below the threshold.
+- :func:`trace_step`: the new visit's entries appended to the trace buffer, ``w[idx] += step * coef``
+  entry by entry in buffer order (``np.add.at``), then the decay of the coefficients and the count
+  of entries that fell below the threshold.
 
 Imported on first use, so that importing the toolkit does not load numba.
 """
@@ -22,14 +23,18 @@ _S32 = np.uint64(32)
 
 
 @njit(cache=True)
-def tile_ids(x, low, scale, disp, shift, n_tilings, mult, tiling_term, mem, out):
-    """Fill ``out`` (n_tilings int64) with the ids of ``x`` (n_dims floats in [low, high]) in [0, mem).
+def tile_ids(x, low, high, scale, disp, shift, n_tilings, mult, tiling_term, mem, out):
+    """Fill ``out`` (n_tilings int64) with the ids of ``x`` (n_dims floats) in [0, mem); True when done.
 
     ``q_d = floor((x_d - low) * scale)``, ``c_{t,d} = (q_d + disp[t, d]) >> shift`` (or ``// n_tilings``
     when ``shift < 0``), ``h_t = tiling_term[t] + sum_d c_{t,d} * mult[d]`` (mod 2**64),
-    ``id_t = ((h_t >> 32) * mem) >> 32``.
+    ``id_t = ((h_t >> 32) * mem) >> 32``. Returns False, writing nothing, when a value is outside
+    [low, high] or NaN (the caller checks the tolerance and clips).
     """
     n_t, n_d = disp.shape
+    for d in range(n_d):
+        if not (x[d] >= low and x[d] <= high):
+            return False
     for t in range(n_t):
         h = tiling_term[t]
         for d in range(n_d):
@@ -41,6 +46,7 @@ def tile_ids(x, low, scale, disp, shift, n_tilings, mult, tiling_term, mem, out)
                 c = c // n_tilings
             h += c * mult[d]
         out[t] = np.int64(((np.uint64(h) >> _S32) * mem) >> _S32)
+    return True
 
 
 @njit(cache=True)
@@ -57,20 +63,28 @@ def q_sum(weights, tiles, out):
 
 
 @njit(cache=True)
-def trace_step(wflat, tidx, coef, t0, t1, step, decay, thr):
-    """``wflat[tidx[i]] += step * coef[i]`` for i in [t0, t1); then (decay > 0) ``coef *= decay``.
+def trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_actions, step, decay, thr):
+    """Append the visit of (tiles, a), then update the weights and decay the traces.
 
-    Returns how many leading entries fell below ``thr`` after the decay (the coefficients are
-    non-decreasing, so they form a prefix); 0 when ``decay`` is 0 (the caller clears the buffer).
+    Entries ``t1 .. t1 + len(tiles)`` become ``(tile * n_actions + a, 1.0)`` (the buffers have room);
+    then ``wflat[tidx[i]] += step * coef[i]`` for every live entry in buffer order (``np.add.at``)
+    and, when ``decay > 0``, ``coef *= decay``. Returns how many leading entries fell below ``thr``
+    after the decay (the coefficients are non-decreasing, so they form a prefix); 0 when ``decay``
+    is 0 (the caller clears the buffer).
     """
-    for i in range(t0, t1):
+    end = t1
+    for j in range(len(tiles)):
+        tidx[end] = tiles[j] * n_actions + a
+        coef[end] = 1.0
+        end += 1
+    for i in range(t0, end):
         wflat[tidx[i]] += step * coef[i]
     if decay == 0.0:
         return 0
-    for i in range(t0, t1):
+    for i in range(t0, end):
         coef[i] *= decay
     dead = 0
-    for i in range(t0, t1):
+    for i in range(t0, end):
         if coef[i] < thr:
             dead += 1
         else:

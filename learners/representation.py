@@ -36,11 +36,17 @@ RANGE_TOLERANCE = 1e-9
 _MASK64 = (1 << 64) - 1
 
 
+_KERNELS = None
+
+
 def _kernels():
     """:mod:`learners.kernels` (numba), imported on first use so that importing learners loads no numba."""
-    from . import kernels
+    global _KERNELS
+    if _KERNELS is None:
+        from . import kernels
 
-    return kernels
+        _KERNELS = kernels
+    return _KERNELS
 
 
 class State(NamedTuple):
@@ -299,6 +305,7 @@ class TileCoding:
         self._mem = np.uint64(self.memory_size)
         self._s32 = np.uint64(32)
         self._ids = np.empty(T, dtype=np.int64)
+        self._shift_arg = -1 if self._shift is None else self._shift
 
     @property
     def spec(self) -> dict:
@@ -330,15 +337,15 @@ class TileCoding:
                 self._setup(shape[0])
             x = _float_vector(obs, self.n_dims, "TileCoding")
         lo, hi = self.low, self.high
-        vals = x.tolist()
-        if not (min(vals) >= lo and max(vals) <= hi) or math.isnan(sum(vals)):
-            for d, v in enumerate(vals):
+        ids = self._ids
+        tile_ids = _kernels().tile_ids
+        args = (lo, hi, self._scale, self._disp, self._shift_arg, self.n_tilings, self._mult, self._tiling_term,
+                self._mem, ids)
+        if not tile_ids(x, *args):                # a value outside [low, high], or NaN: nothing was written
+            for d, v in enumerate(x.tolist()):
                 if not (lo - RANGE_TOLERANCE <= v <= hi + RANGE_TOLERANCE):
                     raise _range_error(d, v, lo, hi)
-            x = np.clip(x, lo, hi)
-        ids = self._ids
-        _kernels().tile_ids(x, lo, self._scale, self._disp, -1 if self._shift is None else self._shift, self.n_tilings,
-                       self._mult, self._tiling_term, self._mem, ids)
+            tile_ids(np.clip(x, lo, hi), *args)
         t = tuple(ids.tolist())
         return State(t, t)
 

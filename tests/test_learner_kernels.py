@@ -32,21 +32,29 @@ def test_q_sum_adds_the_rows_as_numpy_does():
 
 def test_trace_step_equals_add_at_decay_and_threshold():
     rng = np.random.default_rng(2)
+    n_actions = 5
     for _ in range(500):
-        n = int(rng.integers(1, 200))
-        idx = rng.integers(0, 40, size=n).astype(np.intp)
-        coef = np.sort(rng.uniform(0.0, 1.0, size=n) ** 4)
+        n = int(rng.integers(0, 200))
+        tiles = tuple(int(t) for t in rng.integers(0, 8, size=int(rng.integers(1, 9))))
+        a = int(rng.integers(0, n_actions))
+        cap = n + len(tiles) + int(rng.integers(0, 5))
+        idx = np.zeros(cap, dtype=np.intp)
+        idx[:n] = rng.integers(0, 40, size=n)
+        coef = np.zeros(cap)
+        coef[:n] = np.sort(rng.uniform(0.0, 1.0, size=n) ** 4)
         step, decay, thr = float(rng.normal()), float(rng.choice([0.0, 0.81, 0.5])), 1e-4
-        t0 = int(rng.integers(0, n))
-        w_ref, w = rng.normal(size=40), None
-        w = w_ref.copy()
-        c_ref, c = coef.copy(), coef.copy()
-        np.add.at(w_ref, idx[t0:n], step * c_ref[t0:n])
-        dead = kernels.trace_step(w, idx, c, t0, n, step, decay, thr)
-        assert w.tolist() == w_ref.tolist()
+        t0 = int(rng.integers(0, n + 1))
+        w_ref = rng.normal(size=40)
+        w, i_ref, c_ref = w_ref.copy(), idx.copy(), coef.copy()
+        end = n + len(tiles)
+        i_ref[n:end] = np.array(tiles) * n_actions + a
+        c_ref[n:end] = 1.0
+        np.add.at(w_ref, i_ref[t0:end], step * c_ref[t0:end])
+        dead = kernels.trace_step(w, idx, coef, t0, n, tiles, a, n_actions, step, decay, thr)
+        assert w.tolist() == w_ref.tolist() and idx.tolist() == i_ref.tolist()
         if decay == 0.0:
             assert dead == 0
             continue
-        c_ref[t0:n] *= decay
-        assert c.tolist() == c_ref.tolist()
-        assert dead == int(np.searchsorted(c_ref[t0:n], thr))
+        c_ref[t0:end] *= decay
+        assert coef.tolist() == c_ref.tolist()
+        assert dead == int(np.searchsorted(c_ref[t0:end], thr))
