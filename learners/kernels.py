@@ -1,8 +1,9 @@
 """Compiled inner loops of the linear learners (numba), each equal bit for bit to the numpy code it replaces.
 
-The readable numpy versions stay beside their callers (:meth:`learners.TileCoding.tile_ids_reference`,
-the ``reference`` branches of :class:`learners.agents._TDLambda`) and the tests compare the two on
-random inputs. Every loop runs in the order numpy's does, so the float results are the same:
+The numpy formulas they replace stay beside their callers (:meth:`learners.TileCoding.tile_ids_reference`;
+the comments at the calls in :mod:`learners.agents`), and ``tests/test_learner_kernels.py`` compares
+kernel and numpy on random inputs. Every loop runs in the order numpy's does, so the float results
+are the same:
 
 - :func:`tile_ids`: the hashed tile ids of one observation (integer arithmetic modulo 2**64);
 - :func:`q_sum`: ``Q(s, .) = sum over the active tiles of w[tile, .]``, added tile by tile from the
