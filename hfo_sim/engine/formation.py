@@ -15,7 +15,7 @@ samples of the formations of agent2d's base team that HFO plays (LARG/HFO
 ``src/strategy.cpp``) loads, named after its file: the 8 ``DelaunayTriangulation`` ones
 (kernel ids ``FORMATION_*`` below; role names, symmetry numbers, sample balls and the 11
 players of each sample, as librcsc stores them after reading) and the 5 ``Static`` ones
-(set plays only; not in the kernel tables). :func:`load_formation` reads an entry;
+(set plays only; not in the kernel tables). :func:`load_formations` reads entries;
 :func:`parse_formation` reads a formation file in librcsc's text format (e.g. one of
 your own, or what :func:`format_formation` writes).
 
@@ -271,21 +271,30 @@ def format_formation(d):
     return "\n".join(lines) + "\n"
 
 
-def load_formation(name, path=DATA_FILE):
-    """The shipped formation ``name`` (a file name of :data:`DT_FILES` or :data:`STATIC_FILES`) as a
-    :data:`FormationData`, read from ``formations.npz``."""
-    key = name[:-5] if name.endswith(".conf") else name
+def load_formations(names, path=DATA_FILE):
+    """The shipped formations ``names`` (file names of :data:`DT_FILES` or :data:`STATIC_FILES`) as
+    :data:`FormationData`, in that order, read from ``formations.npz`` (opened once)."""
     with np.load(path) as z:
-        if f"{key}.method" not in z.files:
-            raise KeyError(f"no formation {name!r} in {path}")
-        method, version = str(z[f"{key}.method"]), int(z[f"{key}.version"])
-        roles = tuple(str(r) for r in z[f"{key}.roles"])
-        players = np.array(z[f"{key}.players"], dtype=np.float64)
-        if method == "Static":
-            return FormationData(method, version, roles, None, None, players, ())
-        return FormationData(method, version, roles, tuple(int(v) for v in z[f"{key}.symmetry"]),
-                             np.array(z[f"{key}.balls"], dtype=np.float64), players,
-                             tuple((int(a), int(b)) for a, b in z[f"{key}.constraints"]))
+        return [_formation_entry(z, name, path) for name in names]
+
+
+def load_formation(name, path=DATA_FILE):
+    """One shipped formation (see :func:`load_formations`)."""
+    return load_formations([name], path)[0]
+
+
+def _formation_entry(z, name, path):
+    key = name[:-5] if name.endswith(".conf") else name
+    if f"{key}.method" not in z.files:
+        raise KeyError(f"no formation {name!r} in {path}")
+    method, version = str(z[f"{key}.method"]), int(z[f"{key}.version"])
+    roles = tuple(str(r) for r in z[f"{key}.roles"])
+    players = np.array(z[f"{key}.players"], dtype=np.float64)
+    if method == "Static":
+        return FormationData(method, version, roles, None, None, players, ())
+    return FormationData(method, version, roles, tuple(int(v) for v in z[f"{key}.symmetry"]),
+                         np.array(z[f"{key}.balls"], dtype=np.float64), players,
+                         tuple((int(a), int(b)) for a, b in z[f"{key}.constraints"]))
 
 
 def _read_static(src, path, version):
@@ -679,8 +688,9 @@ def build_triangulation(balls):
 # --------------------------------------------------------------------------- tables for the kernel
 
 def _load_all():
-    data = [load_formation(name) for name in DT_FILES]
-    static = {name: load_formation(name) for name in STATIC_FILES}
+    loaded = load_formations(DT_FILES + STATIC_FILES)
+    data = loaded[:len(DT_FILES)]
+    static = dict(zip(STATIC_FILES, loaded[len(DT_FILES):]))
     tris = [build_triangulation(d.balls) for d in data]
     nf = len(data)
     vmax = max(len(t.vertices) for t in tris)
