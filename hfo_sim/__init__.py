@@ -5,8 +5,8 @@ Exports ``Action``, ``Status`` (:mod:`hfo_sim.constants`), ``HFOGame``
 the last two are imported on first use, so ``import hfo_sim`` stays light: it loads
 neither the engine nor gymnasium nor pettingzoo.
 
-The Gymnasium environment ``hfo_sim/HFO-v0`` (entry point ``hfo_sim.envs.gym_env:HFOEnv``) is
-registered as soon as both this package and gymnasium are imported, in either order: now if
+The Gymnasium environment ``hfo_sim/HFO-v0`` (entry point ``hfo_sim.envs.gym_env:HFOEnv``, vector
+entry point ``hfo_sim.envs.vector_env:HFOVectorEnv`` for ``gymnasium.make_vec``) is registered as soon as both this package and gymnasium are imported, in either order: now if
 gymnasium is already loaded, else by a one-shot import hook the moment it is (so
 ``import hfo_sim; import gymnasium as gym; gym.make("hfo_sim/HFO-v0")`` works, and a program
 that only uses the keepers or the grid cores never loads gymnasium).
@@ -26,11 +26,12 @@ __all__ = ["Action", "Status", "HFOGame", "parallel_env", "GYM_ENV_ID"]
 #: The Gymnasium id of :class:`hfo_sim.envs.gym_env.HFOEnv`.
 GYM_ENV_ID = "hfo_sim/HFO-v0"
 _GYM_ENTRY_POINT = "hfo_sim.envs.gym_env:HFOEnv"
+_GYM_VECTOR_ENTRY_POINT = "hfo_sim.envs.vector_env:HFOVectorEnv"
 
 
 def _register_gym_env(gymnasium) -> None:
     if GYM_ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=GYM_ENV_ID, entry_point=_GYM_ENTRY_POINT)
+        gymnasium.register(id=GYM_ENV_ID, entry_point=_GYM_ENTRY_POINT, vector_entry_point=_GYM_VECTOR_ENTRY_POINT)
 
 
 class _RegisterWhenGymnasiumLoads(importlib.abc.MetaPathFinder, importlib.abc.Loader):

@@ -8,6 +8,8 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
   (target: total variation distance <= 0.05, cycles within 15%, kick decisions within 20%);
 - ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
   PettingZoo environments;
+- ``vector``: cycles/s of the Gymnasium vector env (64 fields stepped together) beside
+  Gymnasium's SyncVectorEnv of the same fields;
 - ``keeper_harness``: cycles/s of each shipped keeper against the scripted attackers;
 - ``learners``: µs per agent decision (encode + act + update) (target < 20 µs for HFO);
 - ``advising``: µs per training decision of each strategy (3 tabular learners);
@@ -41,6 +43,7 @@ SECTIONS = {
     "features": ("hfo_sim.benchmarks.features", "bench_features", {}),
     "gym": ("hfo_sim.benchmarks.envs", "bench_gym", {}),
     "parallel": ("hfo_sim.benchmarks.envs", "bench_parallel", {}),
+    "vector": ("hfo_sim.benchmarks.envs", "bench_vector", {"num_envs": 8, "n_steps": 30}),
     "keeper_harness": ("hfo_sim.benchmarks.keeper_harness", "bench_evaluate", {"episodes": 30}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("hfo_sim.benchmarks.advising", "bench_advising", {}),
@@ -102,6 +105,11 @@ ROWS = (
     Row("features", "hfo_features_us", "the six HFO features of one attacker", "{:.1f} µs"),
     Row("gym", "gym_steps_per_s", "Gymnasium HFO-v0, decisions", "{:,.0f} steps/s"),
     Row("parallel", "parallel_steps_per_s", "PettingZoo parallel_env, decisions", "{:,.0f} steps/s"),
+    Row("vector", "vector_cycles_per_s", "Gymnasium vector env (make_vec), {vector_num_envs} fields stepped together",
+        "{:,.0f} cycles/s"),
+    Row("vector", "sync_cycles_per_s", "  the same fields in Gymnasium's SyncVectorEnv, field by field",
+        "{:,.0f} cycles/s"),
+    Row("vector", "vector_speedup", "  decisions/s, together / field by field", "{:.2f}x"),
     Row("keeper_harness", "cycles_per_s", "keeper harness, 3 keepers v scripted attackers", "{:,.0f} cycles/s"),
     Row("learners", "hfo_onedtiles_sarsa_us_per_decision",
         "learner decision (encode + act + update), HFO 1-D tiles, SARSA(λ)", "{:.1f} µs", "< 20 µs"),

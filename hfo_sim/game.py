@@ -56,7 +56,7 @@ from hfo_sim.engine.trial import reset_field
 from hfo_sim.features import hfo_features
 from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, check_command, keeper_name
 
-__all__ = ["HFOGame", "KeeperError", "MACRO_KICKS"]
+__all__ = ["HFOGame", "KeeperError", "MACRO_KICKS", "step_games"]
 
 #: decisions="macro": how many kickable cycles an attacker keeps its action (HFO's committed check run).
 MACRO_KICKS = {Action.SHOOT: 3, Action.PASS_NEAR: 2, Action.PASS_FAR: 2, Action.DRIBBLE: 2}
@@ -91,7 +91,7 @@ class HFOGame:
 
     def __init__(self, offense: int = DEFAULT_ATTACKERS, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL,
                  untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False,
-                 seed: int | None = None, decisions: str = "cycle"):
+                 seed: int | None = None, decisions: str = "cycle", _field=None):
         self.n_agents = check_int("offense", offense, MIN_ATTACKERS, MAX_ATTACKERS)
         self.n_actions = N_BALL_ACTIONS
         self.frames_per_trial = check_int("frames_per_trial", frames_per_trial, 1)
@@ -117,19 +117,21 @@ class HFOGame:
         n = self.n_agents
         kw = dict(frames_per_trial=self.frames_per_trial, untouched_time=self.untouched_time, noise=noise,
                   offense_on_ball=-1 if offense_on_ball else 0)
-        self._batch = Batch(1, n, 1, **kw)
-        self._mirror = Batch(1, n, 1, **kw)
-        self._pl = self._batch.players[0]
+        if _field is None:                       # a batch of one field (HFOGame.many shares one batch)
+            _field = (Batch(1, n, 1, **kw), Batch(1, n, 1, **kw), 0)
+        self._batch, self._mirror, self._index = _field
+        b = self._index
+        self._pl = self._batch.players[b]
         self._fresh = self._pl.copy()
         self.warm_start()
-        self._ball = self._batch.ball[0:1]
-        self._game = self._batch.game[0:1]
-        self._f = self._batch.field(0)
-        self._m = self._mirror.field(0)
+        self._ball = self._batch.ball[b:b + 1]
+        self._game = self._batch.game[b:b + 1]
+        self._f = self._batch.field(b)
+        self._m = self._mirror.field(b)
         self._fields = self._batch.arrays
         self._mirrors = self._mirror.arrays
         self._requested = np.full(n, _MOVE, dtype=np.int64)
-        self._dec_buf = np.empty(n + 1, dtype=np.int64)   # count, then the attackers (play.run_to_decision)
+        self._dec_buf = np.empty(n + 1, dtype=np.int64)   # count, then the attackers (play.run_fields_to_decision)
         self._dec_cache = None                   # the engine's deciders of cycle _dec_time (cleared by every change)
         self._dec_time = -1
         self._commit = [None] * n                # decisions="macro": (action, kicks left)
@@ -138,6 +140,30 @@ class HFOGame:
         self.done = True
         self.status = Status.IN_GAME
         self.reward = 0.0
+
+    @classmethod
+    def many(cls, n_fields: int, seeds=None, **kwargs) -> list["HFOGame"]:
+        """``n_fields`` games whose fields live in one engine batch, so :func:`step_games` plays them together.
+
+        Each game is a full :class:`HFOGame` (keyword arguments as for one; the keeper must be the
+        compiled agent2d goalie, None or ``Agent2DKeeper()``: a Python keeper steps on its own). ``seeds``:
+        None or one seed per game. A game plays exactly as it would alone with the same seed.
+        """
+        n_fields = check_int("n_fields", n_fields, 1)
+        if not _is_engine_goalie(kwargs.get("keeper")):
+            raise ValueError("HFOGame.many plays the compiled agent2d goalie: keeper must be None or Agent2DKeeper()")
+        if seeds is None:
+            seeds = [None] * n_fields
+        if len(seeds) != n_fields:
+            raise ValueError(f"seeds must have one entry per field ({n_fields}), got {len(seeds)}")
+        n = check_int("offense", kwargs.get("offense", DEFAULT_ATTACKERS), MIN_ATTACKERS, MAX_ATTACKERS)
+        kw = dict(frames_per_trial=kwargs.get("frames_per_trial", FRAMES_PER_TRIAL),
+                  untouched_time=kwargs.get("untouched_time", UNTOUCHED_TIME), noise=kwargs.get("noise", True),
+                  offense_on_ball=-1 if kwargs.get("offense_on_ball", False) else 0)
+        for name in ("frames_per_trial", "untouched_time"):
+            check_int(name, kw[name], 1)
+        batch, mirror = Batch(n_fields, n, 1, **kw), Batch(n_fields, n, 1, **kw)
+        return [cls(**kwargs, seed=seeds[b], _field=(batch, mirror, b)) for b in range(n_fields)]
 
     # ------------------------------------------------------------------ mirrors
     @property
@@ -222,7 +248,7 @@ class HFOGame:
         pl["csf_angle_thr"][:n] = self.WARM_CAN_SHOOT_ANGLE
 
     def _seed_field(self) -> None:
-        seed_stream(self._batch.game[0]["rng"], int(self._rng.integers(0, 2 ** 63)))
+        seed_stream(self._batch.game[self._index]["rng"], int(self._rng.integers(0, 2 ** 63)))
 
     def _begin(self) -> None:
         self._dec_cache = None
@@ -300,9 +326,9 @@ class HFOGame:
         pl["vx"] = np.concatenate([av[:, 0], kv[:1]])
         pl["vy"] = np.concatenate([av[:, 1], kv[1:]])
         pl["body"] = np.concatenate([ab, [kb]])
-        ball = self._batch.ball[0]
+        ball = self._batch.ball[self._index]
         ball["x"], ball["y"], ball["vx"], ball["vy"] = b[0], b[1], bv[0], bv[1]
-        g = self._batch.game[0]
+        g = self._batch.game[self._index]
         g["prev_bx"], g["prev_by"] = b[0], b[1]
         self._begin()
 
@@ -371,6 +397,15 @@ class HFOGame:
 
         Returns (shared reward of this step, done, cycles simulated).
         """
+        c0 = self.episode_cycles
+        self._advance(self._chosen(actions))
+        return self._step_result(c0)
+
+    def _step_result(self, c0: int) -> tuple[float, bool, int]:
+        return (self.reward if self.done else 0.0), self.done, self.episode_cycles - c0
+
+    def _chosen(self, actions: Sequence[int]) -> dict:
+        """Check ``actions`` against the deciders (and commit macro-actions): attacker -> action."""
         if self.done:
             raise ValueError("step() called on a finished trial (or before reset()); call reset() first")
         dec = self.deciders()
@@ -388,9 +423,7 @@ class HFOGame:
             chosen[i] = int(a)
             if self.decisions == "macro" and a != _MOVE:
                 self._commit[i] = (int(a), MACRO_KICKS[_ACTIONS[int(a)]])
-        c0 = self.episode_cycles
-        self._advance(chosen)
-        return (self.reward if self.done else 0.0), self.done, self.episode_cycles - c0
+        return chosen
 
     def _requested_for(self, chosen) -> np.ndarray:
         req = self._requested
@@ -424,18 +457,19 @@ class HFOGame:
         if self.cycle_hook is not None:
             self.cycle_hook(self)
 
+    @property
+    def _compiled(self) -> bool:
+        """Whether a step runs wholly in the engine's kernel (no Python keeper, cycle hook or macro commitments)."""
+        return not self._python_keeper and self.cycle_hook is None and self.decisions != "macro"
+
     def _advance(self, chosen) -> None:
         """Play cycles: the first with the chosen actions, then until a decision is due or the trial ends."""
-        slow = self._python_keeper or self.cycle_hook is not None or self.decisions == "macro"
+        if self._compiled:
+            _advance_compiled([self], [chosen])
+            return
         first = True
         for _ in range(MAX_RUN_CYCLES):
-            req = self._requested_for(chosen if first else None)
-            if slow:
-                self._cycle(req)
-            else:
-                _play.run_to_decision(self._fields, self._mirrors, 0, req, MAX_RUN_CYCLES, self._dec_buf)
-                self._after_cycle()
-                self._cache_deciders(int(self._dec_buf[0]), int(self._game["time"][0]))
+            self._cycle(self._requested_for(chosen if first else None))
             first = False
             if self.done or self.deciders():
                 return
@@ -506,3 +540,47 @@ class HFOGame:
         else:  # Turn (check_command allows nothing else)
             kind, a, b, c = _play.KEEPER_TURN, float(cmd.moment), 0.0, 0.0
         _play.keeper_command(self._f, self._m, n, kind, a, b, c)
+
+
+def _advance_compiled(games, chosen) -> None:
+    """Advance compiled games of one batch (distinct fields) to their next decision in one kernel call."""
+    g0 = games[0]
+    n = g0.n_agents
+    k = len(games)
+    which = np.fromiter((g._index for g in games), dtype=np.int64, count=k)
+    req = np.empty((k, n), dtype=np.int64)
+    for j, g in enumerate(games):
+        req[j] = g._requested_for(chosen[j])
+    dec = np.empty((k, n + 1), dtype=np.int64)
+    played = np.empty(k, dtype=np.int64)
+    _play.run_fields_to_decision(g0._fields, g0._mirrors, which, req, MAX_RUN_CYCLES, dec, played)
+    for j, g in enumerate(games):
+        g._dec_buf[:] = dec[j]
+        g._after_cycle()
+        g._cache_deciders(int(dec[j, 0]), int(g._game["time"][0]))
+        if not g.done and not g._dec_cache:
+            raise RuntimeError(f"no decision and no end within {MAX_RUN_CYCLES} cycles")
+
+
+def step_games(games: Sequence[HFOGame], actions: Sequence[Sequence[int]]) -> list[tuple[float, bool, int]]:
+    """``games[j].step(actions[j])`` for every j, the engine's part of all of them in one kernel call.
+
+    Games made together by :meth:`HFOGame.many` (distinct ones, each with a decision due) are
+    played by one call of :func:`hfo_sim.engine.play.run_fields_to_decision`; any other game
+    steps on its own. Each result is exactly what ``step`` would return, in the order given.
+    """
+    if len(games) != len(actions):
+        raise ValueError(f"actions must have one entry per game ({len(games)}), got {len(actions)}")
+    if len({id(g) for g in games}) != len(games):
+        raise ValueError("step_games got the same game twice")
+    c0 = [g.episode_cycles for g in games]
+    chosen = [g._chosen(a) for g, a in zip(games, actions)]
+    together = {}
+    for j, g in enumerate(games):
+        if g._compiled:
+            together.setdefault(id(g._batch), []).append(j)
+        else:
+            g._advance(chosen[j])
+    for idx in together.values():
+        _advance_compiled([games[j] for j in idx], [chosen[j] for j in idx])
+    return [g._step_result(c) for g, c in zip(games, c0)]

@@ -108,6 +108,7 @@ def test_one_and_two_workers_give_identical_results(tmp_path):
 #: where the interrupt lands depends on no machine's speed.
 TRAIN_INTERRUPTED_AFTER_2_RUNS = """
 import os, signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)   # a background parent may have ignored SIGINT
 from hfo_sim import train
 from hfo_sim.cli import exit_process
 from hfo_sim.experiment import results

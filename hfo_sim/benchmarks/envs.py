@@ -51,3 +51,32 @@ def bench_parallel(n_steps: int = 2000, offense: int = 3, seed: int = 0) -> dict
             cycles += infos["offense_0"]["cycles"]
     dt = time.perf_counter() - t0
     return {"parallel_steps_per_s": n_steps / dt, "parallel_cycles_per_s": cycles / dt}
+
+
+def bench_vector(num_envs: int = 64, n_steps: int = 300, offense: int = 3, seed: int = 0) -> dict:
+    """Fields-together against field-by-field: HFOVectorEnv beside Gymnasium's SyncVectorEnv of HFOEnv.
+
+    Both play the same ``num_envs`` fields (seeds ``seed + i``) with the same random ball
+    actions for ``n_steps`` vector steps and give the same episodes (tests/test_vector_env.py);
+    the numbers are decisions (field steps) and simulated cycles per second of each.
+    """
+    import gymnasium
+
+    import hfo_sim  # noqa: F401  (registers hfo_sim/HFO-v0)
+
+    out = {"vector_num_envs": num_envs}
+    for mode, name in (("vector_entry_point", "vector"), ("sync", "sync")):
+        env = gymnasium.make_vec("hfo_sim/HFO-v0", num_envs=num_envs, vectorization_mode=mode, offense=offense)
+        rng = np.random.default_rng(seed)
+        _, info = env.reset(seed=seed)
+        cycles = int(np.sum(info["cycles"]))
+        t0 = time.perf_counter()
+        for _ in range(n_steps):
+            _, _, _, _, info = env.step(rng.integers(0, 4, size=num_envs))
+            cycles += int(np.sum(info["cycles"]))
+        dt = time.perf_counter() - t0
+        env.close()
+        out[f"{name}_steps_per_s"] = num_envs * n_steps / dt
+        out[f"{name}_cycles_per_s"] = cycles / dt
+    out["vector_speedup"] = out["vector_steps_per_s"] / out["sync_steps_per_s"]
+    return out

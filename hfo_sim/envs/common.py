@@ -8,7 +8,7 @@ from hfo_sim.checks import check_int, is_int
 from hfo_sim.constants import FRAMES_PER_TRIAL, MAX_ATTACKERS, MIN_ATTACKERS, UNTOUCHED_TIME, Action
 
 __all__ = ["MAX_RESET_ATTEMPTS", "SEED_HIGH", "action_names", "as_action", "check_render_mode", "make_game",
-           "recorder_for", "reset_until"]
+           "recorder_for", "reset_steps", "reset_until", "drive"]
 
 #: reset gives up (RuntimeError) after this many trials that all ended before a decision.
 MAX_RESET_ATTEMPTS = 1000
@@ -55,18 +55,35 @@ def action_names(allowed) -> str:
     return ", ".join(f"{a.value}={a.name}" for a in Action if a.value < len(allowed) and allowed[a.value])
 
 
-def reset_until(game, rng: np.random.Generator, recorder, episode: int, who: str, play=None) -> None:
-    """Reset ``game`` with trial seeds drawn from ``rng`` until a trial reaches a decision of ``who``.
+def reset_steps(game, rng: np.random.Generator, recorder, episode: int, who: str, plays=None):
+    """Reset ``game`` with trial seeds drawn from ``rng`` until a trial reaches a decision of ``who``: a generator.
 
-    ``play()`` (optional) plays the trial on up to that decision (the Gymnasium env's teammates).
-    Each trial is begun on ``recorder`` (if any); a trial skipped here is dropped by the next begin.
+    ``plays()`` (optional) is a generator of the game steps that play the trial on up to that
+    decision (the Gymnasium env's teammates): this generator yields the actions of each of
+    those steps and must be sent ``game.step``'s result (:func:`drive` does it). Each trial is
+    begun on ``recorder`` (if any); a trial skipped here is dropped by the next begin.
     """
     for _ in range(MAX_RESET_ATTEMPTS):
         if recorder is not None:
             recorder.begin_episode(game, episode=episode)
         game.reset(int(rng.integers(SEED_HIGH)))
-        if play is not None:
-            play()
+        if plays is not None:
+            yield from plays()
         if not game.done:
             return
     raise RuntimeError(f"{MAX_RESET_ATTEMPTS} trials in a row ended before {who} could kick")
+
+
+def drive(steps, step):
+    """Run a generator of game steps to its end: it yields actions and is sent ``step(actions)``; its return value."""
+    try:
+        actions = next(steps)
+        while True:
+            actions = steps.send(step(actions))
+    except StopIteration as end:
+        return end.value
+
+
+def reset_until(game, rng: np.random.Generator, recorder, episode: int, who: str) -> None:
+    """:func:`reset_steps` without plays: reset until some decision of ``who`` is due."""
+    drive(reset_steps(game, rng, recorder, episode, who), game.step)

@@ -93,8 +93,8 @@ from hfo_sim.constants import FRAMES_PER_TRIAL, N_BALL_ACTIONS, UNTOUCHED_TIME, 
 from hfo_sim.features import N_FEATURES
 from hfo_sim.policies import POLICIES
 
-from .common import MAX_RESET_ATTEMPTS, action_names, as_action, check_render_mode, make_game, recorder_for, \
-    reset_until
+from .common import MAX_RESET_ATTEMPTS, action_names, as_action, check_render_mode, drive, make_game, recorder_for, \
+    reset_steps
 
 __all__ = ["HFOEnv", "MAX_RESET_ATTEMPTS"]
 
@@ -109,12 +109,13 @@ class HFOEnv(gym.Env):
     def __init__(self, offense: int = 1, keeper=None, teammate_policy: str = "scripted",
                  frames_per_trial: int = FRAMES_PER_TRIAL, untouched_time: int = UNTOUCHED_TIME, noise: bool = True,
                  offense_on_ball: bool = False, render_mode: str | None = None, record=None,
-                 record_mode: str = "all"):
+                 record_mode: str = "all", _game=None):
         if teammate_policy not in POLICIES:
             raise ValueError(f"teammate_policy must be one of {sorted(POLICIES)}, got {teammate_policy!r}")
         check_render_mode(render_mode, "HFOEnv does not render")
         self.render_mode = None
-        self.game = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+        self.game = (make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+                     if _game is None else _game)            # HFOVectorEnv gives each field's game
         self.offense = self.game.n_agents
         self.teammate_policy = teammate_policy
         self._policy = POLICIES[teammate_policy]
@@ -126,8 +127,14 @@ class HFOEnv(gym.Env):
         self._episode = 0
 
     # -- internals ---------------------------------------------------------------
-    def _advance(self, first_action: int | None) -> tuple[float, int]:
-        """Play the pending decisions (attacker 0's is first_action) until attacker 0 decides or the end."""
+    def _plays(self, first_action: int | None):
+        """The steps up to attacker 0's next decision or the end, as a generator.
+
+        It yields each step's actions (attacker 0's is ``first_action``, the teammates' come from
+        their policy), is sent ``game.step``'s result for them, and returns (reward, cycles).
+        :meth:`_advance` steps the game itself; :class:`hfo_sim.envs.vector_env.HFOVectorEnv`
+        steps many fields' games together.
+        """
         game = self.game
         policy = self._policy
         rng = self.np_random
@@ -144,30 +151,50 @@ class HFOEnv(gym.Env):
                     first_action = None
                 else:
                     actions.append(int(policy(game.observation(i), rng)))
-            r, _, k = game.step(actions)
+            r, _, k = yield actions
             reward += r
             cycles += k
         return reward, cycles
+
+    def _advance(self, first_action: int | None) -> tuple[float, int]:
+        """Play the pending decisions (attacker 0's is first_action) until attacker 0 decides or the end."""
+        return drive(self._plays(first_action), self.game.step)
+
+    def _reset_steps(self, seed: int | None = None):
+        """Seed (if given) and the steps of a reset up to attacker 0's first decision, as :meth:`_plays`."""
+        super().reset(seed=seed)
+        return reset_steps(self.game, self.np_random, self._recorder, self._episode, "attacker 0",
+                           plays=lambda: self._plays(None))
+
+    def _reset_result(self):
+        """The reset's (observation, info) once its steps are played."""
+        self._ready = True
+        return self._obs(), {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
 
     def _obs(self) -> np.ndarray:
         return np.array(self.game.observation(0), dtype=np.float64)
 
     # -- Gymnasium API -------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        reset_until(self.game, self.np_random, self._recorder, self._episode, "attacker 0",
-                    play=lambda: self._advance(None))
-        self._ready = True
-        return self._obs(), {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
+        drive(self._reset_steps(seed), self.game.step)
+        return self._reset_result()
 
     def step(self, action):
+        reward, cycles = self._advance(self._checked(action))
+        return self._finish_step(reward, cycles)
+
+    def _checked(self, action) -> int:
+        """``action`` as a ball action of attacker 0, after checking that a step is due."""
         if not self._ready:
             raise RuntimeError("step() called before reset() or after the episode ended; call reset()")
         chosen = as_action(action, N_BALL_ACTIONS - 1)
         if chosen is None:
             raise ValueError(f"action must be a ball action in 0..{N_BALL_ACTIONS - 1} "
                              f"({action_names(_BALL_MASK)}), got {action!r}")
-        reward, cycles = self._advance(chosen)
+        return chosen
+
+    def _finish_step(self, reward: float, cycles: int):
+        """The step's (observation, reward, terminated, truncated, info) once its cycles are played."""
         status = self.game.status
         done = self.game.done
         self._ready = not done
