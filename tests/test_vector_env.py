@@ -153,3 +153,63 @@ def test_vector_env_bad_input_says_what_is_allowed():
     from scripted_keeper.simple import LineKeeper
     with pytest.raises(ValueError, match="keeper must be None or a keeper name or spec"):
         HFOVectorEnv(num_envs=2, keeper=LineKeeper())
+
+
+def _masked(rng, obs, agents, n):
+    """Random masked actions per field: a ball action or MOVE for a decider, MOVE otherwise."""
+    return {a: np.array([int(rng.integers(0, 5)) if obs[a]["action_mask"][i][0] else 4 for i in range(n)])
+            for a in agents}
+
+
+def test_parallel_vector_env_fields_equal_single_parallel_envs_step_by_step():
+    from hfo_sim.envs.parallel_env import HFOParallelEnv
+    from hfo_sim.envs.parallel_vector_env import HFOParallelVectorEnv
+
+    n = 3
+    vec = HFOParallelVectorEnv(num_envs=n, offense=2)
+    singles = [HFOParallelEnv(offense=2) for _ in range(n)]
+    obs, infos = vec.reset(seed=4)
+    single_obs = [env.reset(seed=4 + i)[0] for i, env in enumerate(singles)]
+    assert vec.observation_space("offense_0").contains(obs["offense_0"])
+    rng = np.random.default_rng(2)
+    ended = [False] * n
+    ends = 0
+    for _ in range(150):
+        acts = _masked(rng, obs, vec.agents, n)
+        obs, rew, term, trunc, infos = vec.step(acts)
+        for i, env in enumerate(singles):
+            if ended[i]:
+                single_obs[i], info = env.reset()
+                r, te, tr, st = 0.0, False, False, info["offense_0"]["status"]
+            else:
+                single_obs[i], rd, ted, trd, info = env.step({a: int(acts[a][i]) for a in env.agents})
+                r, te, tr, st = rd["offense_0"], ted["offense_0"], trd["offense_0"], info["offense_0"]["status"]
+            for a in vec.possible_agents:
+                assert np.array_equal(obs[a]["observation"][i], single_obs[i][a]["observation"])
+                assert np.array_equal(obs[a]["action_mask"][i], single_obs[i][a]["action_mask"])
+            assert (rew["offense_1"][i], term["offense_1"][i], trunc["offense_1"][i]) == (r, te, tr)
+            assert infos["offense_0"]["status"][i] == st
+            ended[i] = bool(te or tr)
+            ends += ended[i]
+    assert ends >= 10
+    assert vec.agents == vec.possible_agents
+
+
+def test_parallel_vector_env_bad_input_says_what_is_allowed():
+    from hfo_sim.envs.parallel_vector_env import HFOParallelVectorEnv
+
+    env = HFOParallelVectorEnv(num_envs=2, offense=2)
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step({})
+    obs, _ = env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(2,\)"):
+        env.step({"offense_0": [4, 4, 4]})
+    with pytest.raises(ValueError, match="unknown agent"):
+        env.step({"offense_7": [4, 4]})
+    deciding = [a for a in env.agents if obs[a]["action_mask"][0][0]]
+    others = [a for a in env.agents if not obs[a]["action_mask"][0][0]]
+    if others:
+        acts = {a: np.array([0, 4]) if a in others else np.array([0, 0]) for a in env.agents}
+        with pytest.raises(ValueError, match="not allowed now"):
+            env.step(acts)
+    assert deciding

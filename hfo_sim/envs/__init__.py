@@ -5,7 +5,8 @@ summary table in its docstring: :mod:`hfo_sim.envs.hfo_v0`, :mod:`hfo_sim.envs.p
 :mod:`hfo_sim.envs.spread_v0`. The Gymnasium environment ``HFOEnv`` (one learning attacker;
 registered as ``hfo_sim/HFO-v0``) is :mod:`hfo_sim.envs.gym_env`, its vector form ``HFOVectorEnv``
 (``gymnasium.make_vec``) :mod:`hfo_sim.envs.vector_env`; the classes underneath are
-``HFOParallelEnv`` (:mod:`hfo_sim.envs.parallel_env`) and ``GridParallelEnv``
+``HFOParallelEnv`` (:mod:`hfo_sim.envs.parallel_env`; N fields of it stepped together:
+``HFOParallelVectorEnv``, :mod:`hfo_sim.envs.parallel_vector_env`) and ``GridParallelEnv``
 (:mod:`hfo_sim.envs.grid_env`); :mod:`hfo_sim.envs.common` is what the HFO wrappers share.
 """
 
@@ -13,9 +14,10 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["HFOEnv", "HFOVectorEnv", "HFOParallelEnv", "GridParallelEnv", "parallel_env", "hfo_v0", "predator_prey_v0", "spread_v0"]
+__all__ = ["HFOEnv", "HFOVectorEnv", "HFOParallelEnv", "HFOParallelVectorEnv", "GridParallelEnv", "parallel_env", "hfo_v0", "predator_prey_v0", "spread_v0"]
 
-_WHERE = {"HFOEnv": "hfo_sim.envs.gym_env", "HFOVectorEnv": "hfo_sim.envs.vector_env", "HFOParallelEnv": "hfo_sim.envs.parallel_env",
+_WHERE = {"HFOEnv": "hfo_sim.envs.gym_env", "HFOVectorEnv": "hfo_sim.envs.vector_env",
+          "HFOParallelVectorEnv": "hfo_sim.envs.parallel_vector_env", "HFOParallelEnv": "hfo_sim.envs.parallel_env",
           "GridParallelEnv": "hfo_sim.envs.grid_env", "parallel_env": "hfo_sim.envs.parallel_env"}
 _MODULES = ("hfo_v0", "predator_prey_v0", "spread_v0")
 

@@ -7,7 +7,8 @@ import numpy as np
 from hfo_sim.checks import check_int, is_int
 from hfo_sim.constants import FRAMES_PER_TRIAL, MAX_ATTACKERS, MIN_ATTACKERS, UNTOUCHED_TIME, Action
 
-__all__ = ["MAX_RESET_ATTEMPTS", "SEED_HIGH", "action_names", "as_action", "check_render_mode", "make_game",
+__all__ = ["MAX_RESET_ATTEMPTS", "SEED_HIGH", "action_names", "as_action", "check_render_mode", "field_seeds",
+           "make_game", "make_games",
            "recorder_for", "reset_steps", "reset_until", "drive"]
 
 #: reset gives up (RuntimeError) after this many trials that all ended before a decision.
@@ -32,6 +33,37 @@ def make_game(offense, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL, un
     offense = check_int("offense", offense, MIN_ATTACKERS, MAX_ATTACKERS, type_error=ValueError)
     return HFOGame(offense=offense, keeper=as_keeper(keeper), frames_per_trial=frames_per_trial,
                    untouched_time=untouched_time, noise=noise, offense_on_ball=offense_on_ball)
+
+
+def make_games(num_envs: int, offense, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL,
+               untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False) -> list:
+    """One game per field of a vector env: one engine batch (:meth:`hfo_sim.game.HFOGame.many`) with the
+    compiled goalie, else separate games, each with its own keeper made from the name or spec ``keeper``."""
+    from hfo_sim.game import HFOGame
+    from scripted_keeper.loading import as_keeper
+
+    if keeper is not None and not isinstance(keeper, str):
+        raise ValueError("keeper must be None or a keeper name or spec (each field gets its own keeper "
+                         f"made from it), got a {type(keeper).__name__} object")
+    first = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+    if first._compiled:
+        return HFOGame.many(num_envs, offense=first.n_agents, keeper=first.keeper,
+                            frames_per_trial=frames_per_trial, untouched_time=untouched_time, noise=noise,
+                            offense_on_ball=offense_on_ball)
+    return [first] + [make_game(offense, as_keeper(keeper), frames_per_trial, untouched_time, noise,
+                                offense_on_ball) for _ in range(num_envs - 1)]
+
+
+def field_seeds(seed, num_envs: int) -> list:
+    """A vector env's seeds per field, as Gymnasium's SyncVectorEnv: None, ``seed + i``, or a list of ``num_envs``."""
+    if seed is None:
+        return [None] * num_envs
+    if is_int(seed):
+        return [int(seed) + i for i in range(num_envs)]
+    seeds = list(seed)
+    if len(seeds) != num_envs:
+        raise ValueError(f"seed must be None, an int or {num_envs} seeds, got {len(seeds)}")
+    return seeds
 
 
 def recorder_for(record, record_mode: str, labels: dict):

@@ -68,13 +68,14 @@ class HFOParallelEnv(ParallelEnv):
     def __init__(self, offense: int = DEFAULT_ATTACKERS, keeper=None, frames_per_trial: int = FRAMES_PER_TRIAL,
                  untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False,
                  illegal_action: str = "raise", render_mode: str | None = None, record=None,
-                 record_mode: str = "all"):
+                 record_mode: str = "all", _game=None):
         if illegal_action not in ILLEGAL_ACTIONS:
             raise ValueError(f"illegal_action must be 'raise' or 'move', got {illegal_action!r}")
         check_render_mode(render_mode, "no rendering")
         self.render_mode = None
         self.illegal_action = illegal_action
-        self.game = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+        self.game = (make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+                     if _game is None else _game)            # HFOParallelVectorEnv gives each field's game
         n = self.game.n_agents
         self.possible_agents = [f"offense_{i}" for i in range(n)]
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
@@ -112,12 +113,21 @@ class HFOParallelEnv(ParallelEnv):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         reset_until(self.game, self._rng, self._recorder, self._episode, "any attacker")
+        return self._reset_result()
+
+    def _reset_result(self):
+        """The reset's (observations, infos) once the game is at its first decision."""
         self.agents = list(self.possible_agents)
         self._deciders = list(self.game.deciders())
         info = {"status": Status.IN_GAME.name, "cycles": int(self.game.episode_cycles)}
         return self._observations(), {a: dict(info) for a in self.agents}
 
     def step(self, actions: dict):
+        reward, done, cycles = self.game.step(self._chosen(actions))
+        return self._finish_step(reward, done, cycles)
+
+    def _chosen(self, actions: dict) -> list[int]:
+        """The deciders' actions for ``game.step``, after checking ``actions`` (see the module docstring)."""
         if not self.agents:
             raise RuntimeError("step() called before reset() or after the episode ended; call reset()")
         if not isinstance(actions, dict):
@@ -134,7 +144,10 @@ class HFOParallelEnv(ParallelEnv):
         for agent, act in actions.items():
             if self._index[agent] not in self._deciders:
                 self._check(agent, act, MOVE_MASK)
-        reward, done, cycles = self.game.step(chosen)
+        return chosen
+
+    def _finish_step(self, reward: float, done: bool, cycles: int):
+        """The step's (observations, rewards, terminations, truncations, infos) once its cycles are played."""
         status = Status(self.game.status)
         self._deciders = [] if done else list(self.game.deciders())
         obs = self._observations()

@@ -39,28 +39,10 @@ from hfo_sim.checks import check_int
 from hfo_sim.constants import FRAMES_PER_TRIAL, N_BALL_ACTIONS, UNTOUCHED_TIME
 from hfo_sim.features import N_FEATURES
 
-from .common import check_render_mode
+from .common import check_render_mode, field_seeds, make_games
 from .gym_env import HFOEnv
 
 __all__ = ["HFOVectorEnv"]
-
-
-def _games(num_envs, offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball):
-    """One HFOGame per field: one shared engine batch for the compiled goalie, else separate games."""
-    from hfo_sim.envs.common import make_game
-    from hfo_sim.game import HFOGame
-    from scripted_keeper.loading import as_keeper
-
-    if keeper is not None and not isinstance(keeper, str):
-        raise ValueError("keeper must be None or a keeper name or spec (each field gets its own keeper "
-                         f"made from it), got a {type(keeper).__name__} object")
-    first = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
-    if first._compiled:
-        return HFOGame.many(num_envs, offense=first.n_agents, keeper=first.keeper,
-                            frames_per_trial=frames_per_trial, untouched_time=untouched_time, noise=noise,
-                            offense_on_ball=offense_on_ball)
-    return [first] + [make_game(offense, as_keeper(keeper), frames_per_trial, untouched_time, noise,
-                                offense_on_ball) for _ in range(num_envs - 1)]
 
 
 class HFOVectorEnv(VectorEnv):
@@ -74,7 +56,7 @@ class HFOVectorEnv(VectorEnv):
         self.num_envs = check_int("num_envs", num_envs, 1, type_error=ValueError)
         check_render_mode(render_mode, "HFOVectorEnv does not render")
         self.render_mode = None
-        games = _games(self.num_envs, offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
+        games = make_games(self.num_envs, offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
         self.envs = [HFOEnv(offense=offense, teammate_policy=teammate_policy, frames_per_trial=frames_per_trial,
                             untouched_time=untouched_time, noise=noise, offense_on_ball=offense_on_ball, _game=g)
                      for g in games]
@@ -87,14 +69,7 @@ class HFOVectorEnv(VectorEnv):
 
     def reset(self, *, seed=None, options: dict | None = None):
         """Reset every field, or with ``options={"reset_mask": mask}`` (a bool array of N) those marked."""
-        if seed is None:
-            seeds = [None] * self.num_envs
-        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-        else:
-            seeds = list(seed)
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"seed must be None, an int or {self.num_envs} seeds, got {len(seeds)}")
+        seeds = field_seeds(seed, self.num_envs)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
         if mask is None:
