@@ -4,6 +4,7 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
 
 - ``sim``: simulated HFO cycles/s, 3 attackers (random ball policy) v the keeper, and the bare
   server cycle of the same field (target >= 20,000 cycles/s);
+- ``profile``: where a cycle of the ``sim`` workload spends its time, part by part;
 - ``fidelity``: the outcome statistics of the reference policies beside the real HFO platform's
   (target: total variation distance <= 0.05, cycles within 15%, kick decisions within 20%);
 - ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
@@ -34,6 +35,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .cli import Parser, check_output_file, exit_process, plural, run_main
+from .benchmarks.cycle_profile import PARTS as PROFILE_PARTS
 
 
 #: Section name -> (module of hfo_sim.benchmarks, function, its arguments under --quick).
@@ -44,6 +46,7 @@ SECTIONS = {
     "gym": ("hfo_sim.benchmarks.envs", "bench_gym", {}),
     "parallel": ("hfo_sim.benchmarks.envs", "bench_parallel", {}),
     "vector": ("hfo_sim.benchmarks.envs", "bench_vector", {"num_envs": 8, "n_steps": 30}),
+    "profile": ("hfo_sim.benchmarks.cycle_profile", "bench_profile", {"trials": 20}),
     "keeper_harness": ("hfo_sim.benchmarks.keeper_harness", "bench_evaluate", {"episodes": 30}),
     "learners": ("hfo_sim.benchmarks.learners", "bench_learners", {}),
     "advising": ("hfo_sim.benchmarks.advising", "bench_advising", {}),
@@ -93,6 +96,9 @@ ROWS = (
     Row("sim", "us_per_cycle", "  time per cycle", "{:.1f} µs"),
     Row("sim", "server_cycles_per_s", "the server cycle alone (physics, referee; no agent deciding)",
         "{:,.0f} cycles/s"),
+    *(Row("profile", f"us_per_cycle_{key}", f"cycle profile: {what} ({{share_{key}:.0%}})", "{:.1f} µs/cycle")
+      for key, what in PROFILE_PARTS),
+    Row("profile", "us_per_cycle_counted", "  a cycle, all parts", "{:.1f} µs"),
     Row("fidelity", "tv_3v1_random", "fidelity, 3v1 random policy: TV distance of the status mix to HFO's",
         "{:.3f}", "<= 0.05"),
     Row("fidelity", "cycles_ratio_3v1_random", "  cycles per trial / HFO's", "{:.2f}", "0.85-1.15"),

@@ -178,6 +178,14 @@ class Domain:
         """A fresh core; ``options`` go to its constructor (e.g. ``offense=3``, ``size=10``)."""
         return self.core_class()(seed=seed, **options)
 
+    def make_cores(self, n: int, **options):
+        """``n`` cores that step together (the core class's ``many(n, **options)`` and ``step_many``), or
+        None when the core class has no such pair: then its episodes are played one at a time."""
+        cls = self.core_class()
+        if not (callable(getattr(cls, "many", None)) and callable(getattr(cls, "step_many", None))):
+            return None
+        return cls.many(n, **options)
+
     def setting(self, domain_options, name: str):
         """The value of core option ``name`` in a run: from its ``domain_options`` pairs, else the default."""
         return dict(domain_options).get(name, self.defaults.get(name))

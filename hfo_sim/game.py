@@ -132,6 +132,8 @@ class HFOGame:
         self._mirrors = self._mirror.arrays
         self._requested = np.full(n, _MOVE, dtype=np.int64)
         self._dec_buf = np.empty(n + 1, dtype=np.int64)   # count, then the attackers (play.run_fields_to_decision)
+        self._one = (np.array([b], dtype=np.int64), np.empty((1, n), dtype=np.int64),   # a lone step's kernel buffers
+                     np.empty((1, n + 1), dtype=np.int64), np.empty(1, dtype=np.int64))
         self._dec_cache = None                   # the engine's deciders of cycle _dec_time (cleared by every change)
         self._dec_time = -1
         self._commit = [None] * n                # decisions="macro": (action, kicks left)
@@ -547,12 +549,15 @@ def _advance_compiled(games, chosen) -> None:
     g0 = games[0]
     n = g0.n_agents
     k = len(games)
-    which = np.fromiter((g._index for g in games), dtype=np.int64, count=k)
-    req = np.empty((k, n), dtype=np.int64)
+    if k == 1:                                   # a lone step: the game's own buffers
+        which, req, dec, played = g0._one
+    else:
+        which = np.fromiter((g._index for g in games), dtype=np.int64, count=k)
+        req = np.empty((k, n), dtype=np.int64)
+        dec = np.empty((k, n + 1), dtype=np.int64)
+        played = np.empty(k, dtype=np.int64)
     for j, g in enumerate(games):
         req[j] = g._requested_for(chosen[j])
-    dec = np.empty((k, n + 1), dtype=np.int64)
-    played = np.empty(k, dtype=np.int64)
     _play.run_fields_to_decision(g0._fields, g0._mirrors, which, req, MAX_RUN_CYCLES, dec, played)
     for j, g in enumerate(games):
         g._dec_buf[:] = dec[j]
@@ -584,3 +589,7 @@ def step_games(games: Sequence[HFOGame], actions: Sequence[Sequence[int]]) -> li
     for idx in together.values():
         _advance_compiled([games[j] for j in idx], [chosen[j] for j in idx])
     return [g._step_result(c) for g, c in zip(games, c0)]
+
+
+#: the domain contract's batched stepping (hfo_sim.domains.Domain.make_cores): step_games
+HFOGame.step_many = staticmethod(step_games)

@@ -65,3 +65,26 @@ def test_runs_give_the_run_files_they_gave_before(domain):
     configs = train.configs_from_args(train.build_parser().parse_args(CASES[domain]))
     got = {f"{domain}/{t.name}": digest(*Run(t.config, t.run, t.seed).execute()) for t in sweep.plan(configs, 1, 2)}
     assert got == {k: v for k, v in BEFORE.items() if k.startswith(f"{domain}/")}
+
+
+HFO_CASE = ["--domain", "hfo", "--method", "psaf", "--budget", "50", "--episodes", "60", "--eval-every", "30",
+            "--eval-episodes", "12", "--seed", "3"]
+
+
+def test_hfo_evaluation_played_together_equals_one_episode_after_another():
+    (task,) = sweep.plan(train.configs_from_args(train.build_parser().parse_args(HFO_CASE)), 1, 1)
+    together = Run(task.config, task.run, task.seed)
+    alone = Run(task.config, task.run, task.seed)
+    assert together.eval_cores is not None and len(together.eval_cores) == 12
+    alone.eval_cores = None                                   # the one-at-a-time path
+    played_alone = [alone.eval_episode(s, 0) for s in alone.eval_seeds]
+    assert together.eval_episodes_together() == played_alone
+    for ep in range(40):                                      # a trained team, same for both runs
+        together.train_episode(ep)
+        alone.train_episode(ep)
+    assert together.evaluate(40) == alone.evaluate(40)
+    assert digest(*Run(task.config, task.run, task.seed).execute()) == HFO_BEFORE
+
+
+#: the run file digest of HFO_CASE at commit f9cfec7, before evaluations were played together
+HFO_BEFORE = "0a2f8fa52d5a592b"

@@ -23,7 +23,10 @@ Evaluation (before training, at episode 0: the untrained team, as the paper's cu
 start there; then every ``eval_every`` training episodes, ``eval_episodes`` episodes):
 greedy actions (``agent.act(s, explore=False)``), no learning, no sharing, on a
 fixed list of episode seeds drawn once per run, so every evaluation point of a
-run sees the same starts. ``eval_episodes = 0`` (Predator-Prey) averages the
+run sees the same starts. A domain whose cores step together (HFO: ``HFOGame.many``,
+``step_games``) plays a point's evaluation episodes at once, one core each, with the same
+results as one after another (each depends only on its seed and the frozen team); a
+recorded run plays them one at a time. ``eval_episodes = 0`` (Predator-Prey) averages the
 metric over the block of training episodes instead (no point at episode 0).
 
 Metrics: every domain's registry entry lists its metrics and how each is measured
@@ -108,6 +111,9 @@ class Run:
         self.domain = spec.make_core(seed=int(dom_ss.generate_state(1)[0]), **opts)
         self.eval_domain = spec.make_core(seed=int(eval_ss.generate_state(1)[0]), **opts)
         self.eval_seeds = [int(x) for x in eval_ss.spawn(1)[0].generate_state(max(config.eval_episodes, 1))]
+        # the evaluation episodes played together, one core each, when the domain can (and nothing records)
+        self.eval_cores = (spec.make_cores(len(self.eval_seeds), **opts)
+                           if recorder is None and config.eval_episodes > 0 else None)
         n = self.domain.n_agents
         agent_rngs = [np.random.default_rng(s) for s in agents_ss.spawn(n)]
         self.rep, self.agents = make_team(config, n, self.domain.n_actions, agent_rngs)
@@ -189,12 +195,37 @@ class Run:
             self.recorder.end_episode(dom, status=status_name(dom.status))
         return status_name(dom.status), dom.episode_cycles, disc / max(steps, 1)
 
+    def eval_episodes_together(self) -> list[tuple[str, int, float]]:
+        """:meth:`eval_episode` of every evaluation seed, all played at once on ``eval_cores``.
+
+        Each episode depends only on its seed and the (frozen, greedy) team, so this gives
+        exactly what playing them one after another gives; the cores' engine steps of every
+        round of decisions run in one call (the core class's ``step_many``).
+        """
+        cores, rep, agents = self.eval_cores, self.rep, self.agents
+        gamma = self.config.gamma
+        step_many = type(cores[0]).step_many
+        disc = [0.0] * len(cores)
+        steps = [0] * len(cores)
+        for core, seed in zip(cores, self.eval_seeds):
+            core.reset(seed)
+        live = [j for j, core in enumerate(cores) if not core.done]
+        while live:
+            actions = [[agents[i].act(rep.encode(cores[j].observation(i)), explore=False) for i in cores[j].deciders()]
+                       for j in live]
+            for j, (reward, _, _) in zip(live, step_many([cores[j] for j in live], actions)):
+                disc[j] += reward * gamma ** steps[j]
+                steps[j] += 1
+            live = [j for j in live if not cores[j].done]
+        return [(status_name(c.status), c.episode_cycles, disc[j] / max(steps[j], 1)) for j, c in enumerate(cores)]
+
     def evaluate(self, episode: int) -> dict[str, float]:
         """Every metric of the domain over the greedy evaluation episodes."""
-        outcomes = []
-        for seed in self.eval_seeds:
-            status, cycles, mean_disc = self.eval_episode(seed, episode)
-            outcomes.append((status == self.success, cycles, mean_disc))
+        if self.eval_cores is not None:
+            played = self.eval_episodes_together()
+        else:
+            played = [self.eval_episode(seed, episode) for seed in self.eval_seeds]
+        outcomes = [(status == self.success, cycles, mean_disc) for status, cycles, mean_disc in played]
         return {m.name: measure(m, outcomes) for m in self.metrics}
 
     def evaluate_block(self, train_cycles: np.ndarray) -> dict[str, float]:
