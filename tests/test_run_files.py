@@ -88,3 +88,18 @@ def test_hfo_evaluation_played_together_equals_one_episode_after_another():
 
 #: the run file digest of HFO_CASE at commit f9cfec7, before evaluations were played together
 HFO_BEFORE = "0a2f8fa52d5a592b"
+
+
+def test_a_recorded_hfo_run_plays_its_unrecorded_evaluations_together_and_gives_the_same_file(tmp_path):
+    from hfo_sim.experiment.recordings import sweep_recorder
+    from hfo_sim.replay import read_episodes
+
+    (task,) = sweep.plan(train.configs_from_args(train.build_parser().parse_args(HFO_CASE)), 1, 1)
+    rec = sweep_recorder(tmp_path, task, "eval", record_evals=2)          # points 0 and 60 of 0, 30, 60
+    assert rec.selects(episode=0, phase="eval") and not rec.selects(episode=30, phase="eval")
+    run = Run(task.config, task.run, task.seed, recorder=rec)
+    assert digest(*run.execute()) == HFO_BEFORE
+    rec.close()
+    (rrd,) = tmp_path.rglob("*.rrd")
+    eps = read_episodes(rrd)
+    assert [e["episode"] for e in eps] == [0] * 12 + [60] * 12

@@ -213,3 +213,16 @@ def test_parallel_vector_env_bad_input_says_what_is_allowed():
         with pytest.raises(ValueError, match="not allowed now"):
             env.step(acts)
     assert deciding
+
+
+def test_vector_env_reset_mask_resets_only_the_marked_fields():
+    env = HFOVectorEnv(num_envs=2, offense=1)
+    obs, _ = env.reset(seed=3)
+    obs, *_ = env.step(np.array([3, 3]))
+    again, infos = env.reset(seed=[None, 9], options={"reset_mask": np.array([False, True])})
+    assert np.array_equal(again[0], obs[0])                   # field 0 untouched
+    alone = HFOVectorEnv(num_envs=1, offense=1)
+    assert np.array_equal(again[1], alone.reset(seed=9)[0][0])
+    assert list(infos["_status"]) == [False, True]
+    with pytest.raises(ValueError, match="reset_mask"):
+        env.reset(options={"reset_mask": np.array([False, False])})

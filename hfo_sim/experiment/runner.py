@@ -26,7 +26,7 @@ fixed list of episode seeds drawn once per run, so every evaluation point of a
 run sees the same starts. A domain whose cores step together (HFO: ``HFOGame.many``,
 ``step_games``) plays a point's evaluation episodes at once, one core each, with the same
 results as one after another (each depends only on its seed and the frozen team); a
-recorded run plays them one at a time. ``eval_episodes = 0`` (Predator-Prey) averages the
+point whose episodes are recorded plays them one at a time. ``eval_episodes = 0`` (Predator-Prey) averages the
 metric over the block of training episodes instead (no point at episode 0).
 
 Metrics: every domain's registry entry lists its metrics and how each is measured
@@ -111,9 +111,8 @@ class Run:
         self.domain = spec.make_core(seed=int(dom_ss.generate_state(1)[0]), **opts)
         self.eval_domain = spec.make_core(seed=int(eval_ss.generate_state(1)[0]), **opts)
         self.eval_seeds = [int(x) for x in eval_ss.spawn(1)[0].generate_state(max(config.eval_episodes, 1))]
-        # the evaluation episodes played together, one core each, when the domain can (and nothing records)
-        self.eval_cores = (spec.make_cores(len(self.eval_seeds), **opts)
-                           if recorder is None and config.eval_episodes > 0 else None)
+        # the evaluation episodes played together, one core each, when the domain can (not at recorded points)
+        self.eval_cores = spec.make_cores(len(self.eval_seeds), **opts) if config.eval_episodes > 0 else None
         n = self.domain.n_agents
         agent_rngs = [np.random.default_rng(s) for s in agents_ss.spawn(n)]
         self.rep, self.agents = make_team(config, n, self.domain.n_actions, agent_rngs)
@@ -221,7 +220,8 @@ class Run:
 
     def evaluate(self, episode: int) -> dict[str, float]:
         """Every metric of the domain over the greedy evaluation episodes."""
-        if self.eval_cores is not None:
+        recorded = self.recorder is not None and self.recorder.selects(episode=episode, phase="eval")
+        if self.eval_cores is not None and not recorded:
             played = self.eval_episodes_together()
         else:
             played = [self.eval_episode(seed, episode) for seed in self.eval_seeds]

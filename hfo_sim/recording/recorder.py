@@ -134,14 +134,22 @@ class EpisodeRecorder:
                                  f"got {type(v).__name__} {v!r}")
         self._episode_labels = episode_labels
         self._events = []
-        phase = self._episode_labels.get("phase", "")
-        if (self.mode == "eval" and phase != "eval") or \
-                (self.select is not None and not self.select({**self.labels, **episode_labels})):
+        if not self._selected(episode_labels):
             self._buffering = False
             return
         self._buffering = True
         self._core = core
         self._track.attach(core)
+
+    def _selected(self, episode_labels: dict) -> bool:
+        phase = episode_labels.get("phase", "")
+        if self.mode == "eval" and phase != "eval":
+            return False
+        return self.select is None or bool(self.select({**self.labels, **episode_labels}))
+
+    def selects(self, **labels) -> bool:
+        """Whether an episode begun with ``labels`` would be recorded (in mode ``"goals"``: if it ends in success)."""
+        return self._selected(_check_labels(labels))
 
     def log_event(self, text: str, level: str = "INFO") -> None:
         """A text event (e.g. a shared Q-value) at the current cycle of the episode being recorded.
