@@ -4,7 +4,9 @@
 policy v the agent2d goalie, noise on) through :func:`_timed_cycle`, the steps of
 :func:`hfo_sim.engine.play.play_cycle` in the same order with the CPU's cycle counter
 (``llvm.readcyclecounter``) read between them, and reports each part's share of the
-counted time and its µs per cycle and per call. The counter's rate is taken from the wall
+counted time and its µs per cycle and per call; within MOVE and the goalie, the time of
+their intercept tables (librcsc InterceptTable, computed on the behaviour's first query)
+is shown apart. The counter's rate is taken from the wall
 clock of the same run. As a guard against the copy drifting from ``play_cycle``, the same
 trials are played by :class:`hfo_sim.game.HFOGame` with the same seeds, and every trial
 must end with the same status after the same number of cycles.
@@ -27,7 +29,9 @@ PARTS = (("wm_offense", "the attackers' world models (lines, last kicker)"),
          ("shoot", "attackers playing SHOOT"), ("pass_near", "attackers playing PASS_NEAR"),
          ("pass_far", "attackers playing PASS_FAR"), ("dribble", "attackers playing DRIBBLE"),
          ("move", "attackers playing MOVE"), ("noop", "attackers playing NOOP"),
-         ("goalie", "the goalie (RoleGoalie)"), ("server", "the server (physics, referee)"))
+         ("goalie", "the goalie (RoleGoalie)"), ("server", "the server (physics, referee)"),
+         ("move_intercept", "of MOVE: the movers' intercept tables"),
+         ("goalie_intercept", "of the goalie: its intercept table"))
 
 
 def _kernels():
@@ -39,7 +43,7 @@ def _kernels():
 
     from hfo_sim.engine import play as P
     from hfo_sim.engine.frame import mirror_into
-    from hfo_sim.engine.intercept import update_last_kicker
+    from hfo_sim.engine.intercept import update_intercept, update_last_kicker
     from hfo_sim.engine.server import server_cycle
     from hfo_sim.engine.state import SIDE_OFFENSE, Field
     from hfo_sim.engine.strategy import update_lines
@@ -72,10 +76,17 @@ def _kernels():
         for k in range(f.game.n_off):
             a = P.attacker_action(f, k, requested[k])
             ta = _counter()
+            if a == P.MOVE:                       # MOVE's first query computes the table: time it apart
+                update_intercept(f, k)
+                ticks[10] += _counter() - ta
             P.attacker_act(f, k, a)
             ticks[2 + a] += _counter() - ta
             calls[2 + a] += 1
         t3 = _counter()
+        for k in range(n):
+            if m.pl[k].enabled and m.pl[k].goalie:
+                update_intercept(m, k)            # RoleGoalie's first query computes it
+        ticks[11] += _counter() - t3
         P.defense_act(f, m)
         t4 = _counter()
         server_cycle(f)
@@ -135,11 +146,12 @@ def bench_profile(trials: int = 600, seed: int = 0) -> dict:
     wall = time.perf_counter() - t0
     if ends != _play(trials, seed):
         raise RuntimeError("the timed cycle no longer plays as play.play_cycle: update hfo_sim/benchmarks/cycle_profile.py")
-    total = float(ticks.sum())
+    total = float(ticks[:10].sum())                 # parts 10, 11 lie within MOVE and the goalie
     cycles = int(calls[0])
     out = {"profile_cycles": cycles, "profile_trials": trials}
+    calls[10] = calls[6]
     for i, (key, _) in enumerate(PARTS):
-        n_calls = int(calls[i]) if 2 <= i <= 7 else cycles
+        n_calls = int(calls[i]) if 2 <= i <= 7 or i == 10 else cycles
         out[f"share_{key}"] = float(ticks[i]) / total
         out[f"us_per_cycle_{key}"] = float(ticks[i]) / rate / cycles * 1e6
         out[f"us_per_call_{key}"] = float(ticks[i]) / rate / max(n_calls, 1) * 1e6
