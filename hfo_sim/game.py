@@ -152,6 +152,8 @@ class HFOGame:
         None or one seed per game. A game plays exactly as it would alone with the same seed.
         """
         n_fields = check_int("n_fields", n_fields, 1)
+        if "seed" in kwargs:
+            raise ValueError("HFOGame.many takes seeds=[...], one per field, not seed=")
         if not _is_engine_goalie(kwargs.get("keeper")):
             raise ValueError("HFOGame.many plays the compiled agent2d goalie: keeper must be None or Agent2DKeeper()")
         if seeds is None:

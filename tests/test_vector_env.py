@@ -68,6 +68,8 @@ def test_step_games_returns_what_step_returns_and_checks_its_input():
         HFOGame.many(2, keeper=object())
     with pytest.raises(ValueError, match="one entry per field"):
         HFOGame.many(2, seeds=[1])
+    with pytest.raises(ValueError, match="seeds=\\[...\\], one per field"):
+        HFOGame.many(2, seed=1)
 
 
 def test_make_vec_gives_the_vector_env_and_sync_stays_available():
