@@ -48,3 +48,27 @@ def test_extrapolated_figures_are_labelled_and_skipped_in_quick_mode():
     measured = dict(GRID_QUICK, spread_extrapolated=False, pp_extrapolated=False, pp_episodes=10_000)
     rows, _ = bench.table_rows("grid", measured, quick=False)
     assert ("one Predator-Prey run (10,000 episodes, 5 x 5 torus), Multi-IQL", "6616 s", "< 60 s") in rows
+
+
+def test_vector_section_measures_both_ways_of_stepping_the_same_fields():
+    from hfo_sim.benchmarks.envs import bench_vector
+
+    r = bench_vector(num_envs=2, n_steps=5, offense=2)
+    assert r["vector_num_envs"] == 2
+    assert r["vector_steps_per_s"] > 0 and r["sync_steps_per_s"] > 0
+    assert r["vector_speedup"] == r["vector_steps_per_s"] / r["sync_steps_per_s"]
+    rows, _ = bench.table_rows("vector", r, quick=False)
+    assert rows[0][0] == "Gymnasium vector env (make_vec), 2 fields stepped together"
+
+
+def test_profile_rows_name_every_part_with_its_share():
+    from hfo_sim.benchmarks.cycle_profile import PARTS
+
+    result = {"us_per_cycle_counted": 45.0}
+    for key, _ in PARTS:
+        result[f"us_per_cycle_{key}"] = 1.5
+        result[f"share_{key}"] = 0.25
+    rows, _ = bench.table_rows("profile", result, quick=False)
+    assert len(rows) == len(PARTS) + 1
+    assert rows[0] == ("cycle profile: the attackers' world models (lines, last kicker) (25%)", "1.5 µs/cycle", "")
+    assert rows[-1] == ("  a cycle, all parts", "45.0 µs", "")
