@@ -10,7 +10,8 @@ Sections (``--only NAME`` runs one; ``--quick`` shortens each for a smoke check)
 - ``features``, ``gym``, ``parallel``: µs per feature vector, decisions/s of the Gymnasium and
   PettingZoo environments;
 - ``vector``: cycles/s of the Gymnasium vector env (64 fields stepped together) beside
-  Gymnasium's SyncVectorEnv of the same fields;
+  Gymnasium's SyncVectorEnv of the same fields, and of the batched PettingZoo-style env
+  beside as many PettingZoo envs stepped in a loop;
 - ``keeper_harness``: cycles/s of each shipped keeper against the scripted attackers;
 - ``learners``: µs per agent decision (encode + act + update) (target < 20 µs for HFO);
 - ``advising``: µs per training decision of each strategy (3 tabular learners);
@@ -116,6 +117,10 @@ ROWS = (
     Row("vector", "sync_cycles_per_s", "  the same fields in Gymnasium's SyncVectorEnv, field by field",
         "{:,.0f} cycles/s"),
     Row("vector", "vector_speedup", "  decisions/s, together / field by field", "{:.2f}x"),
+    Row("vector", "parallel_vector_cycles_per_s", "PettingZoo-style HFOParallelVectorEnv, {vector_num_envs} fields",
+        "{:,.0f} cycles/s"),
+    Row("vector", "parallel_loop_cycles_per_s", "  the same number of HFOParallelEnv stepped in a loop",
+        "{:,.0f} cycles/s"),
     Row("keeper_harness", "cycles_per_s", "keeper harness, 3 keepers v scripted attackers", "{:,.0f} cycles/s"),
     Row("learners", "hfo_onedtiles_sarsa_us_per_decision",
         "learner decision (encode + act + update), HFO 1-D tiles, SARSA(λ)", "{:.1f} µs", "< 20 µs"),

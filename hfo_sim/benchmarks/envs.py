@@ -79,4 +79,39 @@ def bench_vector(num_envs: int = 64, n_steps: int = 300, offense: int = 3, seed:
         out[f"{name}_steps_per_s"] = num_envs * n_steps / dt
         out[f"{name}_cycles_per_s"] = cycles / dt
     out["vector_speedup"] = out["vector_steps_per_s"] / out["sync_steps_per_s"]
+    out.update(_bench_parallel_vector(num_envs, n_steps, offense, seed))
+    return out
+
+
+def _bench_parallel_vector(num_envs: int, n_steps: int, offense: int, seed: int) -> dict:
+    """The batched PettingZoo-style env beside a loop over as many HFOParallelEnv, masked random actions."""
+    from hfo_sim.envs.parallel_vector_env import HFOParallelVectorEnv
+
+    out = {}
+    batched = HFOParallelVectorEnv(num_envs=num_envs, offense=offense)
+    rng = np.random.default_rng(seed)
+    obs, infos = batched.reset(seed=seed)
+    cycles = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        acts = {a: np.where(obs[a]["action_mask"][:, 0] == 1, rng.integers(0, 4, size=num_envs), MOVE)
+                for a in batched.agents}
+        obs, _, _, _, infos = batched.step(acts)
+        cycles += int(infos["offense_0"]["cycles"].sum())
+    out["parallel_vector_cycles_per_s"] = cycles / (time.perf_counter() - t0)
+    envs = [HFOParallelEnv(offense=offense) for _ in range(num_envs)]
+    rng = np.random.default_rng(seed)
+    obs = [env.reset(seed=seed + i)[0] for i, env in enumerate(envs)]
+    cycles = 0
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        for i, env in enumerate(envs):
+            if not env.agents:                   # as the batched env's next-step autoreset
+                obs[i], infos = env.reset()
+                cycles += infos["offense_0"]["cycles"]
+                continue
+            acts = {a: (int(rng.integers(4)) if obs[i][a]["action_mask"][0] else MOVE) for a in env.agents}
+            obs[i], _, _, _, infos = env.step(acts)
+            cycles += infos["offense_0"]["cycles"]
+    out["parallel_loop_cycles_per_s"] = cycles / (time.perf_counter() - t0)
     return out
