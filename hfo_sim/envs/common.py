@@ -6,10 +6,11 @@ import numpy as np
 
 from hfo_sim.checks import check_int, is_int
 from hfo_sim.constants import FRAMES_PER_TRIAL, MAX_ATTACKERS, MIN_ATTACKERS, UNTOUCHED_TIME, Action
+from hfo_sim.steps import drive
 
 __all__ = ["MAX_RESET_ATTEMPTS", "SEED_HIGH", "action_names", "as_action", "check_render_mode", "field_seeds",
            "make_game", "make_games",
-           "recorder_for", "reset_steps", "reset_until", "drive"]
+           "recorder_for", "reset_steps", "reset_until"]
 
 #: reset gives up (RuntimeError) after this many trials that all ended before a decision.
 MAX_RESET_ATTEMPTS = 1000
@@ -91,8 +92,7 @@ def reset_steps(game, rng: np.random.Generator, recorder, episode: int, who: str
     """Reset ``game`` with trial seeds drawn from ``rng`` until a trial reaches a decision of ``who``: a generator.
 
     ``plays()`` (optional) is a generator of the game steps that play the trial on up to that
-    decision (the Gymnasium env's teammates): this generator yields the actions of each of
-    those steps and must be sent ``game.step``'s result (:func:`drive` does it). Each trial is
+    decision (the Gymnasium env's teammates): this is a steps generator (:mod:`hfo_sim.steps`). Each trial is
     begun on ``recorder`` (if any); a trial skipped here is dropped by the next begin.
     """
     for _ in range(MAX_RESET_ATTEMPTS):
@@ -104,16 +104,6 @@ def reset_steps(game, rng: np.random.Generator, recorder, episode: int, who: str
         if not game.done:
             return
     raise RuntimeError(f"{MAX_RESET_ATTEMPTS} trials in a row ended before {who} could kick")
-
-
-def drive(steps, step):
-    """Run a generator of game steps to its end: it yields actions and is sent ``step(actions)``; its return value."""
-    try:
-        actions = next(steps)
-        while True:
-            actions = steps.send(step(actions))
-    except StopIteration as end:
-        return end.value
 
 
 def reset_until(game, rng: np.random.Generator, recorder, episode: int, who: str) -> None:

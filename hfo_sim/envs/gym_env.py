@@ -93,7 +93,9 @@ from hfo_sim.constants import FRAMES_PER_TRIAL, N_BALL_ACTIONS, UNTOUCHED_TIME, 
 from hfo_sim.features import N_FEATURES
 from hfo_sim.policies import POLICIES
 
-from .common import MAX_RESET_ATTEMPTS, action_names, as_action, check_render_mode, drive, make_game, recorder_for, \
+from hfo_sim.steps import drive
+
+from .common import MAX_RESET_ATTEMPTS, action_names, as_action, check_render_mode, make_game, recorder_for, \
     reset_steps
 
 __all__ = ["HFOEnv", "MAX_RESET_ATTEMPTS"]
@@ -128,10 +130,10 @@ class HFOEnv(gym.Env):
 
     # -- internals ---------------------------------------------------------------
     def _plays(self, first_action: int | None):
-        """The steps up to attacker 0's next decision or the end, as a generator.
+        """The steps up to attacker 0's next decision or the end: a steps generator (:mod:`hfo_sim.steps`).
 
         It yields each step's actions (attacker 0's is ``first_action``, the teammates' come from
-        their policy), is sent ``game.step``'s result for them, and returns (reward, cycles).
+        their policy) and returns (reward, cycles).
         :meth:`_advance` steps the game itself; :class:`hfo_sim.envs.vector_env.HFOVectorEnv`
         steps many fields' games together.
         """

@@ -39,6 +39,8 @@ from hfo_sim.checks import check_int
 from hfo_sim.constants import FRAMES_PER_TRIAL, N_BALL_ACTIONS, UNTOUCHED_TIME
 from hfo_sim.features import N_FEATURES
 
+from hfo_sim.steps import drive_together
+
 from .common import check_render_mode, field_seeds, make_games
 from .gym_env import HFOEnv
 
@@ -116,27 +118,11 @@ class HFOVectorEnv(VectorEnv):
         return obs, rewards, terminations, truncations, infos
 
     def _play(self, steps: dict) -> dict:
-        """Run each field's generator of game steps (HFOEnv._plays, _reset_steps) to its end, the
-        engine's part of every round of them in one call (:func:`hfo_sim.game.step_games`); their returns."""
+        """Run each field's steps generator (HFOEnv._plays, _reset_steps) to its end, every round of
+        their engine steps in one call (:func:`hfo_sim.game.step_games`); field -> its return."""
         from hfo_sim.game import step_games
 
-        ends = {}
-        pending = {}
-        for i, p in steps.items():
-            try:
-                pending[i] = next(p)
-            except StopIteration as end:
-                ends[i] = end.value
-        while pending:
-            fields = list(pending)
-            results = step_games([self.envs[i].game for i in fields], [pending[i] for i in fields])
-            pending = {}
-            for i, result in zip(fields, results):
-                try:
-                    pending[i] = steps[i].send(result)
-                except StopIteration as end:
-                    ends[i] = end.value
-        return ends
+        return drive_together(steps, {i: self.envs[i].game for i in steps}, step_games)
 
     def render(self):
         return None

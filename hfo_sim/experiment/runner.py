@@ -46,6 +46,7 @@ import numpy as np
 
 from hfo_sim import domains
 from hfo_sim.constants import status_name
+from hfo_sim.steps import drive, drive_together
 
 from .config import LEARNERS, RunConfig
 
@@ -176,23 +177,30 @@ class Run:
         return a
 
     # -- one greedy evaluation episode ----------------------------------------------------
-    def eval_episode(self, seed: int, episode: int) -> tuple[str, int, float]:
-        """Play greedily from ``seed``; return (status name, cycles, discounted mean reward)."""
-        dom, rep, agents = self.eval_domain, self.rep, self.agents
+    def _eval_steps(self, core, seed: int):
+        """A greedy evaluation episode from ``seed`` on ``core``, as a steps generator (:mod:`hfo_sim.steps`);
+        returns (status name, cycles, discounted mean reward)."""
+        rep, agents = self.rep, self.agents
         gamma = self.config.gamma
-        if self.recorder is not None:
-            self.recorder.begin_episode(dom, episode=episode, phase="eval")
-        dom.reset(seed)
+        core.reset(seed)
         disc = 0.0
         steps = 0
-        while not dom.done:
-            actions = [agents[i].act(rep.encode(dom.observation(i)), explore=False) for i in dom.deciders()]
-            reward, done, cycles = dom.step(actions)
+        while not core.done:
+            actions = [agents[i].act(rep.encode(core.observation(i)), explore=False) for i in core.deciders()]
+            reward, _, _ = yield actions
             disc += reward * gamma ** steps
             steps += 1
+        return status_name(core.status), core.episode_cycles, disc / max(steps, 1)
+
+    def eval_episode(self, seed: int, episode: int) -> tuple[str, int, float]:
+        """Play greedily from ``seed``; return (status name, cycles, discounted mean reward)."""
+        dom = self.eval_domain
+        if self.recorder is not None:
+            self.recorder.begin_episode(dom, episode=episode, phase="eval")
+        result = drive(self._eval_steps(dom, seed), dom.step)
         if self.recorder is not None:
             self.recorder.end_episode(dom, status=status_name(dom.status))
-        return status_name(dom.status), dom.episode_cycles, disc / max(steps, 1)
+        return result
 
     def eval_episodes_together(self) -> list[tuple[str, int, float]]:
         """:meth:`eval_episode` of every evaluation seed, all played at once on ``eval_cores``.
@@ -201,22 +209,10 @@ class Run:
         exactly what playing them one after another gives; the cores' engine steps of every
         round of decisions run in one call (the core class's ``step_many``).
         """
-        cores, rep, agents = self.eval_cores, self.rep, self.agents
-        gamma = self.config.gamma
-        step_many = type(cores[0]).step_many
-        disc = [0.0] * len(cores)
-        steps = [0] * len(cores)
-        for core, seed in zip(cores, self.eval_seeds):
-            core.reset(seed)
-        live = [j for j, core in enumerate(cores) if not core.done]
-        while live:
-            actions = [[agents[i].act(rep.encode(cores[j].observation(i)), explore=False) for i in cores[j].deciders()]
-                       for j in live]
-            for j, (reward, _, _) in zip(live, step_many([cores[j] for j in live], actions)):
-                disc[j] += reward * gamma ** steps[j]
-                steps[j] += 1
-            live = [j for j in live if not cores[j].done]
-        return [(status_name(c.status), c.episode_cycles, disc[j] / max(steps[j], 1)) for j, c in enumerate(cores)]
+        cores = dict(enumerate(self.eval_cores))
+        ends = drive_together({j: self._eval_steps(c, s) for (j, c), s in zip(cores.items(), self.eval_seeds)},
+                              cores, type(cores[0]).step_many)
+        return [ends[j] for j in range(len(cores))]
 
     def evaluate(self, episode: int) -> dict[str, float]:
         """Every metric of the domain over the greedy evaluation episodes."""
