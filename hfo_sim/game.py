@@ -70,7 +70,8 @@ def _check_seed(seed):
     return None if seed is None else check_int("seed", seed, 0)
 
 
-def _is_engine_goalie(keeper) -> bool:
+def is_compiled_goalie(keeper) -> bool:
+    """Whether ``keeper`` is the engine's compiled agent2d goalie (None or ``Agent2DKeeper()``)."""
     return keeper is None or getattr(keeper, "engine_goalie", False) is True
 
 
@@ -105,7 +106,7 @@ class HFOGame:
         self.offense_on_ball = offense_on_ball
         self.decisions = decisions
         self._rng = np.random.default_rng(_check_seed(seed))
-        if not _is_engine_goalie(keeper) and (not callable(getattr(keeper, "act", None))
+        if not is_compiled_goalie(keeper) and (not callable(getattr(keeper, "act", None))
                                              or not callable(getattr(keeper, "reset", None))):
             raise TypeError(f"keeper must have act(view) and reset(rng) methods, got {type(keeper).__name__}")
         if keeper is None:
@@ -113,7 +114,7 @@ class HFOGame:
             keeper = Agent2DKeeper()
         self.keeper = keeper
         self.keeper_name = keeper_name(keeper)
-        self._python_keeper = not _is_engine_goalie(keeper)
+        self._python_keeper = not is_compiled_goalie(keeper)
         n = self.n_agents
         kw = dict(frames_per_trial=self.frames_per_trial, untouched_time=self.untouched_time, noise=noise,
                   offense_on_ball=-1 if offense_on_ball else 0)
@@ -130,10 +131,10 @@ class HFOGame:
         self._m = self._mirror.field(b)
         self._fields = self._batch.arrays
         self._mirrors = self._mirror.arrays
-        self._requested = np.full(n, _MOVE, dtype=np.int64)
-        self._dec_buf = np.empty(n + 1, dtype=np.int64)   # count, then the attackers (play.run_fields_to_decision)
-        self._one = (np.array([b], dtype=np.int64), np.empty((1, n), dtype=np.int64),   # a lone step's kernel buffers
-                     np.empty((1, n + 1), dtype=np.int64), np.empty(1, dtype=np.int64))
+        self._which = np.array([b], dtype=np.int64)       # a lone step's kernel arguments: this field,
+        self._req1 = np.empty((1, n), dtype=np.int64)     # its requested actions and
+        self._dec1 = np.empty((1, n + 1), dtype=np.int64)  # its deciders: count, then the attackers
+        self._requested = self._req1[0]                   # what _requested_for fills
         self._dec_cache = None                   # the engine's deciders of cycle _dec_time (cleared by every change)
         self._dec_time = -1
         self._commit = [None] * n                # decisions="macro": (action, kicks left)
@@ -154,7 +155,7 @@ class HFOGame:
         n_fields = check_int("n_fields", n_fields, 1)
         if "seed" in kwargs:
             raise ValueError("HFOGame.many takes seeds=[...], one per field, not seed=")
-        if not _is_engine_goalie(kwargs.get("keeper")):
+        if not is_compiled_goalie(kwargs.get("keeper")):
             raise ValueError("HFOGame.many plays the compiled agent2d goalie: keeper must be None or Agent2DKeeper()")
         if seeds is None:
             seeds = [None] * n_fields
@@ -168,6 +169,11 @@ class HFOGame:
             check_int(name, kw[name], 1)
         batch, mirror = Batch(n_fields, n, 1, **kw), Batch(n_fields, n, 1, **kw)
         return [cls(**kwargs, seed=seeds[b], _field=(batch, mirror, b)) for b in range(n_fields)]
+
+    @staticmethod
+    def step_many(games, actions) -> list[tuple[float, bool, int]]:
+        """The domain contract's batched stepping (:meth:`hfo_sim.domains.Domain.make_cores`): :func:`step_games`."""
+        return step_games(games, actions)
 
     # ------------------------------------------------------------------ mirrors
     @property
@@ -346,12 +352,14 @@ class HFOGame:
     def _engine_deciders(self) -> list[int]:
         t = int(self._game["time"][0])
         if self._dec_cache is None or self._dec_time != t:
-            n = _play.deciders(self._f, self._dec_buf[1:])
-            self._cache_deciders(n, t)
+            row = self._dec1[0]
+            row[0] = _play.deciders(self._f, row[1:])
+            self._cache_deciders(row, t)
         return list(self._dec_cache)
 
-    def _cache_deciders(self, n: int, t: int) -> None:
-        self._dec_cache = [int(i) for i in self._dec_buf[1:1 + n]]
+    def _cache_deciders(self, row, t: int) -> None:
+        """Keep the deciders of cycle ``t``; ``row``: their count, then the attackers."""
+        self._dec_cache = [int(i) for i in row[1:1 + row[0]]]
         self._dec_time = t
 
     def deciders(self) -> list[int]:
@@ -552,19 +560,17 @@ def _advance_compiled(games, chosen) -> None:
     n = g0.n_agents
     k = len(games)
     if k == 1:                                   # a lone step: the game's own buffers
-        which, req, dec, played = g0._one
+        which, req, dec = g0._which, g0._req1, g0._dec1
     else:
         which = np.fromiter((g._index for g in games), dtype=np.int64, count=k)
         req = np.empty((k, n), dtype=np.int64)
         dec = np.empty((k, n + 1), dtype=np.int64)
-        played = np.empty(k, dtype=np.int64)
     for j, g in enumerate(games):
         req[j] = g._requested_for(chosen[j])
-    _play.run_fields_to_decision(g0._fields, g0._mirrors, which, req, MAX_RUN_CYCLES, dec, played)
+    _play.run_fields_to_decision(g0._fields, g0._mirrors, which, req, MAX_RUN_CYCLES, dec)
     for j, g in enumerate(games):
-        g._dec_buf[:] = dec[j]
         g._after_cycle()
-        g._cache_deciders(int(dec[j, 0]), int(g._game["time"][0]))
+        g._cache_deciders(dec[j], int(g._game["time"][0]))
         if not g.done and not g._dec_cache:
             raise RuntimeError(f"no decision and no end within {MAX_RUN_CYCLES} cycles")
 
@@ -592,6 +598,3 @@ def step_games(games: Sequence[HFOGame], actions: Sequence[Sequence[int]]) -> li
         _advance_compiled([games[j] for j in idx], [chosen[j] for j in idx])
     return [g._step_result(c) for g, c in zip(games, c0)]
 
-
-#: the domain contract's batched stepping (hfo_sim.domains.Domain.make_cores): step_games
-HFOGame.step_many = staticmethod(step_games)

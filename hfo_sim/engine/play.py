@@ -156,28 +156,27 @@ def deciders(f, out):
 
 
 @njit(cache=True)
-def run_fields_to_decision(fields, mirrors, which, requested, max_cycles, dec_out, played):
+def run_fields_to_decision(fields, mirrors, which, requested, max_cycles, dec_out):
     """Play each field ``b = which[j]`` to its next decision: one cycle with ``requested[j]``, then MOVE cycles.
 
     Field b stops when one of its attackers can decide, its trial ends or it has played
-    ``max_cycles`` cycles; ``played[j]`` receives its cycles. ``dec_out[j]`` (n_off + 1 ints)
-    receives the deciders of the cycle reached (:func:`deciders`): their count, then the
-    attackers. Fields are independent: field b's play depends only on field b's state.
-    ``fields`` and ``mirrors`` are :attr:`hfo_sim.engine.state.Batch.arrays`.
+    ``max_cycles`` cycles. ``dec_out[j]`` (n_off + 1 ints) receives the deciders of the cycle
+    reached (:func:`deciders`): their count, then the attackers. Fields are independent: field
+    b's play depends only on field b's state. ``fields`` and ``mirrors`` are
+    :attr:`hfo_sim.engine.state.Batch.arrays` (every field of a batch has the same attackers).
     """
+    moves = np.full(requested.shape[1], MOVE, dtype=np.int64)
     for j in range(which.shape[0]):
         b = which[j]
         f = Field(fields[0][b], fields[1][b], fields[2][b], fields[3][b], fields[4][b], fields[5][b])
         m = Field(mirrors[0][b], mirrors[1][b], mirrors[2][b], mirrors[3][b], mirrors[4][b], mirrors[5][b])
         out = dec_out[j, 1:]
-        moves = np.full(f.game.n_off, MOVE, dtype=np.int64)
         play_cycle(f, m, requested[j])
         n = 1
         while f.game.status == 0 and n < max_cycles and deciders(f, out) == 0:
             play_cycle(f, m, moves)
             n += 1
         dec_out[j, 0] = deciders(f, out)
-        played[j] = n
 
 
 # --- a keeper written in Python (scripted_keeper interface) ---------------------------------------

@@ -40,19 +40,19 @@ def make_games(num_envs: int, offense, keeper=None, frames_per_trial: int = FRAM
                untouched_time: int = UNTOUCHED_TIME, noise: bool = True, offense_on_ball: bool = False) -> list:
     """One game per field of a vector env: one engine batch (:meth:`hfo_sim.game.HFOGame.many`) with the
     compiled goalie, else separate games, each with its own keeper made from the name or spec ``keeper``."""
-    from hfo_sim.game import HFOGame
+    from hfo_sim.game import HFOGame, is_compiled_goalie
     from scripted_keeper.loading import as_keeper
 
     if keeper is not None and not isinstance(keeper, str):
         raise ValueError("keeper must be None or a keeper name or spec (each field gets its own keeper "
                          f"made from it), got a {type(keeper).__name__} object")
-    first = make_game(offense, keeper, frames_per_trial, untouched_time, noise, offense_on_ball)
-    if first._compiled:
-        return HFOGame.many(num_envs, offense=first.n_agents, keeper=first.keeper,
-                            frames_per_trial=frames_per_trial, untouched_time=untouched_time, noise=noise,
-                            offense_on_ball=offense_on_ball)
-    return [first] + [make_game(offense, as_keeper(keeper), frames_per_trial, untouched_time, noise,
-                                offense_on_ball) for _ in range(num_envs - 1)]
+    first = as_keeper(keeper)
+    if is_compiled_goalie(first):
+        offense = check_int("offense", offense, MIN_ATTACKERS, MAX_ATTACKERS, type_error=ValueError)
+        return HFOGame.many(num_envs, offense=offense, keeper=first, frames_per_trial=frames_per_trial,
+                            untouched_time=untouched_time, noise=noise, offense_on_ball=offense_on_ball)
+    return [make_game(offense, first if i == 0 else as_keeper(keeper), frames_per_trial, untouched_time, noise,
+                      offense_on_ball) for i in range(num_envs)]
 
 
 def field_seeds(seed, num_envs: int) -> list:
