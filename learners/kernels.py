@@ -37,16 +37,18 @@ def tile_ids(x, low, high, scale, disp, shift, n_tilings, mult, tiling_term, mem
         if not (x[d] >= low and x[d] <= high):
             return False
     for t in range(n_t):
-        h = tiling_term[t]
-        for d in range(n_d):
-            q = np.int64((x[d] - low) * scale)      # truncation == floor: x >= low
+        out[t] = tiling_term[t]                     # h_t, summed in place (int64 wraps as mod 2**64)
+    for d in range(n_d):
+        q = np.int64((x[d] - low) * scale)          # truncation == floor: x >= low
+        for t in range(n_t):
             c = q + disp[t, d]
             if shift >= 0:
                 c = c >> shift
             else:
                 c = c // n_tilings
-            h += c * mult[d]
-        out[t] = np.int64(((np.uint64(h) >> _S32) * mem) >> _S32)
+            out[t] += c * mult[d]
+    for t in range(n_t):
+        out[t] = np.int64(((np.uint64(out[t]) >> _S32) * mem) >> _S32)
     return True
 
 
