@@ -30,7 +30,9 @@ restarts from the game's warm start (:meth:`HFOGame.warm_start`), so the same se
 plays the same trial: the attackers face the goal, the goalie faces the field (the most
 common directions at the start of an HFO trial), and each attacker's fallback shot is the
 one HFO's agents hold after their first shots: the first course of agent2d's
-ShootGenerator from afar, to (52.5, -5.51) at 3.0 m/cycle.
+ShootGenerator from afar, to (52.5, -5.51) at 3.0 m/cycle. Their vision starts as a newly
+connected agent's (:mod:`hfo_sim.engine.vision`): neck straight, normal view, no direction
+seen yet, the server's see timer at its first call.
 
 Trial length: ``episode_cycles`` is the server's cycles since the trial began, the
 duration HFO logs; a trial that runs out of time lasts ``frames_per_trial + 1`` cycles
@@ -256,6 +258,7 @@ class HFOGame:
         pl["body"][n] = 180.0
         pl["shoot_mem_x"][:n], pl["shoot_mem_y"][:n], pl["shoot_mem_speed"][:n] = self.WARM_SHOT
         pl["csf_angle_thr"][:n] = self.WARM_CAN_SHOOT_ANGLE
+        self._batch.game[self._index]["server_time"] = 0     # the see timer's phase (engine/vision.py)
 
     def _seed_field(self) -> None:
         seed_stream(self._batch.game[self._index]["rng"], int(self._rng.integers(0, 2 ** 63)))

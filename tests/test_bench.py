@@ -70,5 +70,5 @@ def test_profile_rows_name_every_part_with_its_share():
         result[f"share_{key}"] = 0.25
     rows, _ = bench.table_rows("profile", result, quick=False)
     assert len(rows) == len(PARTS) + 1
-    assert rows[0] == ("cycle profile: the attackers' world models (lines, last kicker) (25%)", "1.5 µs/cycle", "")
+    assert rows[0] == ("cycle profile: the attackers' world models (see messages, lines, last kicker) (25%)", "1.5 µs/cycle", "")
     assert rows[-1] == ("  a cycle, all parts", "45.0 µs", "")

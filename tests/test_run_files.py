@@ -86,8 +86,9 @@ def test_hfo_evaluation_played_together_equals_one_episode_after_another():
     assert digest(*Run(task.config, task.run, task.seed).execute()) == HFO_BEFORE
 
 
-#: the run file digest of HFO_CASE at commit f9cfec7, before evaluations were played together
-HFO_BEFORE = "0a2f8fa52d5a592b"
+#: the run file digest of HFO_CASE (first pinned at commit f9cfec7, before evaluations were played together;
+#: re-pinned when the attackers' vision changed their passes, with the together/alone equality above)
+HFO_BEFORE = "1cfe287e013e5f8c"
 
 
 def test_a_recorded_hfo_run_plays_its_unrecorded_evaluations_together_and_gives_the_same_file(tmp_path):

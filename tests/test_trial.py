@@ -358,5 +358,6 @@ def test_fuzz_no_jump_no_overlap_no_false_goal(noise):
         if g.status is Status.GOAL:
             assert g.bx > 52.5
     assert worst_jump <= 0.0
-    assert worst_pp >= 2 * P.PLAYER_SIZE - 1e-9
-    assert worst_bp >= P.PLAYER_SIZE + P.BALL_SIZE - 1e-9
+    # rcssserver's Stadium::collisions stops after 10 passes: a cluster can keep a residual far below 1 um
+    assert worst_pp >= 2 * P.PLAYER_SIZE - 1e-6
+    assert worst_bp >= P.PLAYER_SIZE + P.BALL_SIZE - 1e-6

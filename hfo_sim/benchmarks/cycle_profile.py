@@ -24,7 +24,7 @@ __all__ = ["bench_profile", "PARTS"]
 
 #: the parts of a cycle, in play_cycle's order (the attackers' actions by the action played): key, what
 #: (this module imports numba only when it measures, so the bench's table can read this)
-PARTS = (("wm_offense", "the attackers' world models (lines, last kicker)"),
+PARTS = (("wm_offense", "the attackers' world models (see messages, lines, last kicker)"),
          ("wm_defense", "the mirrored field and the goalie's world model"),
          ("shoot", "attackers playing SHOOT"), ("pass_near", "attackers playing PASS_NEAR"),
          ("pass_far", "attackers playing PASS_FAR"), ("dribble", "attackers playing DRIBBLE"),
@@ -47,6 +47,7 @@ def _kernels():
     from hfo_sim.engine.server import server_cycle
     from hfo_sim.engine.state import SIDE_OFFENSE, Field
     from hfo_sim.engine.strategy import update_lines
+    from hfo_sim.engine.vision import vision_sense
 
     @intrinsic
     def _counter(typingctx):
@@ -60,6 +61,7 @@ def _kernels():
     def timed_cycle(f, m, requested, ticks, calls):
         t0 = _counter()
         n = f.pl.shape[0]
+        vision_sense(f)
         for k in range(n):                        # play.update_world_models, in two timed halves
             if f.pl[k].enabled and f.pl[k].side == SIDE_OFFENSE:
                 update_lines(f, k)

@@ -14,25 +14,25 @@
    at ``Strategy::get_normal_dash_power``, within max(1, ball distance / 10) m
    (``Body_GoToPoint``), and face the ball when already there (``Body_TurnToBall``).
 
-The intercept branch sets ``Neck_OffensiveInterceptNeck`` as the neck action. Neck
-actions move no body here, but that one asks agent2d's ShootGenerator for courses when
-the player reaches the ball within a cycle (``doTurnNeckToShootPoint``), and a non-empty
-answer rewrites the course SHOOT falls back on far from goal
-(:mod:`hfo_sim.engine.shoot`); that call is kept.
+The neck actions (carried out by :mod:`hfo_sim.engine.vision` after the body command):
+``Neck_OffensiveInterceptNeck`` when intercepting (it also asks agent2d's ShootGenerator
+for courses when the player reaches the ball within a cycle, and a non-empty answer
+rewrites the course SHOOT falls back on far from goal, :mod:`hfo_sim.engine.shoot`);
+``Neck_TurnToBall`` with a kickable opponent and the ball within 18 m; else
+``Neck_TurnToBallOrScan``. A tackle sets its own (``Bhv_BasicTackle``).
 
 Units: metres, cycles, degrees, dash power 0..100.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from hfo_sim.engine.goalie import basic_tackle
 from hfo_sim.engine.intercept import (NO_FACE, body_intercept, opponent_reach_cycle, self_reach_cycle,
                                       teammate_reach_cycle)
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
-from hfo_sim.engine.shoot import MAX_COURSES, N_COURSE_FIELDS, shoot_courses
+from hfo_sim.engine.state import NA_BALL_OR_SCAN, NA_OFF_INTERCEPT, NA_TURN_TO_BALL
 from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, get_normal_dash_power,
                                      strategy_home_position)
 from hfo_sim.engine.world import ball_dist_from
@@ -42,15 +42,7 @@ INTERCEPT_CLOSE = 3        # self_min <= 3: intercept anyway
 INTERCEPT_OPP_MARGIN = 3   # self_min < opp_min + 3
 DIST_THR_RATE = 0.1        # dist_thr = ball distance * 0.1, at least 1 m
 DIST_THR_MIN = 1.0
-
-
-@njit(cache=True)
-def _offensive_intercept_neck(f, k, self_min):
-    """The ShootGenerator call of Neck_OffensiveInterceptNeck::doTurnNeckToShootPoint (HFO src/neck_offensive_intercept_neck.cpp)."""
-    if exist_kickable_opponent(f, k):
-        return                                  # Neck_TurnToBallAndPlayer instead
-    if self_min <= 1:
-        shoot_courses(f, k, True, np.empty((MAX_COURSES, N_COURSE_FIELDS)))
+TURN_TO_BALL_DIST = 18.0   # Neck_TurnToBall with a kickable opponent and the ball within 18 m
 
 
 @njit(cache=True)
@@ -64,13 +56,17 @@ def bhv_basic_move(f, k):
     if not exist_kickable_teammate(f, k) and (
             self_min <= INTERCEPT_CLOSE or (self_min <= mate_min and self_min < opp_min + INTERCEPT_OPP_MARGIN)):
         ok = body_intercept(f, k, True, NO_FACE, NO_FACE)
-        _offensive_intercept_neck(f, k, self_min)
+        f.pl[k].neck_act = NA_OFF_INTERCEPT
         return ok
     tx, ty, _ = strategy_home_position(f, k, self_min, mate_min, opp_min)
     dash_power = get_normal_dash_power(f, k, self_min, mate_min, opp_min)
     dist_thr = ball_dist_from(f, k) * DIST_THR_RATE
     if dist_thr < DIST_THR_MIN:
         dist_thr = DIST_THR_MIN
-    if go_to_point(f, k, tx, ty, dist_thr, abs(dash_power)):
-        return True
-    return turn_to_ball(f, k, 1)
+    ok = go_to_point(f, k, tx, ty, dist_thr, abs(dash_power)) or turn_to_ball(f, k, 1)
+    if exist_kickable_opponent(f, k) and ball_dist_from(f, k) < TURN_TO_BALL_DIST:
+        f.pl[k].neck_act = NA_TURN_TO_BALL
+    else:
+        f.pl[k].neck_act = NA_BALL_OR_SCAN
+        f.pl[k].neck_thr = 0
+    return ok

@@ -81,6 +81,7 @@ from hfo_sim.engine.kicking import clear_ball, hold_ball
 from hfo_sim.engine.movement import turn_to_point
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia_final_point,
                                         player_inertia_point)
+from hfo_sim.engine.state import NA_GOALIE_OR_SCAN, NA_RECEIVER, NA_SCAN, VA_NORMAL
 from hfo_sim.engine.world import (command_dash, command_kick, command_turn, is_kickable, self_kick_rate,
                                   sorted_from, speed_of)
 
@@ -116,6 +117,8 @@ CSF_ANGLE_DIVS = 10.0
 REACH_MAX_CYCLE = 6               # the step-by-step check covers cycles 0..6
 
 # --- Bhv_ChainAction ---------------------------------------------------------------------------------
+DRIBBLE_LOOK_GOALIE_DIST = 18.0   # Bhv_ChainAction: a dribble target this close to their goal: look at the goalie
+DRIBBLE_LOOK_GOALIE_CLOSE = 13.0  # ... with count_thr -1 within 13 m
 FORWARD_FACE_X = 42.0             # doTurnToForward: face (42, self y / 2) ...
 FORWARD_ANGLE_THR = 110.0         # ... when the body is 110 deg or more away from (42, 0)
 FORWARD_OPP_DIST_THR = 4.0        # no turn with an opponent within 4 m ...
@@ -383,6 +386,14 @@ def bhv_normal_dribble(f, k, courses, i):
     else:
         return False
     set_intention_normal_dribble(f, k, tx, ty, n_turn, total - n_turn - 1)
+    if n_turn + n_dash >= 3:
+        p.view_act = VA_NORMAL
+    goal_dist = math.sqrt((P.PITCH_HALF_LENGTH - tx) ** 2 + ty * ty)
+    if goal_dist < DRIBBLE_LOOK_GOALIE_DIST:      # Bhv_ChainAction: Neck_TurnToGoalieOrScan near the goal
+        p.neck_act = NA_GOALIE_OR_SCAN
+        p.neck_thr = -1 if goal_dist < DRIBBLE_LOOK_GOALIE_CLOSE else 0
+    else:
+        p.neck_act = NA_SCAN
     return True
 
 
@@ -498,6 +509,7 @@ def do_turn_to_forward(f, k):
                  - FORWARD_KICKABLE_BUF) ** 2
     if ((p.x + p.vx - f.ball.x - wbvx) ** 2 + (p.y + p.vy - f.ball.y - wbvy) ** 2) < kickable2:
         turn_to_point(f, k, face_x, face_y, 1)
+        p.neck_act = NA_SCAN
         return True
     valid, bvx, bvy = get_keep_ball_vel(f, k)
     if not valid:
@@ -515,6 +527,7 @@ def do_turn_to_forward(f, k):
     p.int_i[0] = 0
     p.int_f[0] = face_x
     p.int_f[1] = face_y
+    p.neck_act = NA_SCAN
     return True
 
 
@@ -543,6 +556,7 @@ def intention_turn_to_execute(f, k):
     """IntentionTurnTo::execute: Body_TurnToPoint(face point)."""
     p = f.pl[k]
     turn_to_point(f, k, p.int_f[0], p.int_f[1], 1)
+    p.neck_act = NA_SCAN
     return True
 
 
@@ -559,8 +573,10 @@ def bhv_chain_action(f, k, courses, best):
     """
     if do_turn_to_forward(f, k):
         return True
+    f.pl[k].neck_act = NA_RECEIVER
     if best >= 0:
         return bhv_normal_dribble(f, k, courses, best)
+    f.pl[k].neck_act = NA_SCAN
     if f.ball.x < HOLD_CLEAR_X and abs(f.ball.y) < HOLD_CLEAR_Y:
         clear_ball(f, k)
         return True

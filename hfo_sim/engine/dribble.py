@@ -74,6 +74,7 @@ from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import kick_one_step, smart_kick
 from hfo_sim.engine.player_type import player_inertia_point, safety_dash_power
 from hfo_sim.engine.shoot import C_SPEED, C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
+from hfo_sim.engine.state import NA_BALL_OR_SCAN, NA_SCAN, VA_NORMAL, VA_SYNCH
 from hfo_sim.engine.world import (command_dash, command_turn, is_kickable, opponent_goalie, self_kick_rate,
                                   sorted_from, speed_of)
 
@@ -287,6 +288,10 @@ def intention_normal_dribble_execute(f, k, courses, graph):
         intention_normal_dribble_clear(f, k)
         return False
     p.int_i[2] = f.game.time
+    # the intention's view: synch for its last step, else normal; its neck: Neck_TurnToBallOrScan(0)
+    p.view_act = VA_SYNCH if p.int_i[0] + p.int_i[1] <= 1 else VA_NORMAL
+    p.neck_act = NA_BALL_OR_SCAN
+    p.neck_thr = 0
     return True
 
 
@@ -364,6 +369,7 @@ def do_force_kick(f, k):
     if p.x > FORCE_KICK_CROSS_X and abs(p.y) > FORCE_KICK_CROSS_Y:
         gx = FORCE_KICK_CROSS_TARGET_X
     kick_one_step(f, k, gx, 0.0, P.BALL_SPEED_MAX, False)
+    p.neck_act = NA_SCAN
     return True
 
 
@@ -402,6 +408,7 @@ def do_dribble(f, k):
     The body command left in ``f.pl[k]`` is the last one issued (see the module docstring).
     Returns preprocess success or chain success.
     """
+    f.pl[k].chain_ready = True          # ActionChainHolder::update: initialized() from now on
     courses = new_dribble_buffer()
     graph = np.zeros(3, dtype=np.int64)
     pre = do_preprocess(f, k, courses, graph)

@@ -82,7 +82,7 @@ from hfo_sim.engine.geom import (DEG2RAD, angle_diff, atan2_deg, calc_length_geo
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia_final_point,
                                         player_inertia_point, safety_dash_power)
 from hfo_sim.engine.rng import drand
-from hfo_sim.engine.state import CMD_NONE, CMD_TACKLE
+from hfo_sim.engine.state import CMD_NONE, CMD_TACKLE, NA_POINT
 from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, wm_ball_inertia_point,
                                      wm_ball_velocity)
 from hfo_sim.engine.world import (ball_angle_from, ball_dist_from, command_catch, command_dash, command_turn,
@@ -658,8 +658,11 @@ def basic_tackle(f, k, min_prob, self_min, mate_min, opp_min, kick_opp):
                 and (b.x - _THEIR_GOAL_X) ** 2 + b.y * b.y < 10.0 ** 2
                 and angle_diff(atan2_deg(0.0 - p.y, _THEIR_GOAL_X - p.x), p.body) < 45.0)):
         return False
-    angle, _, _, _ = tackle_best_result(f, k, opp_min)
+    angle, bvx, bvy, _ = tackle_best_result(f, k, opp_min)
     command_tackle(f, k, normalize_angle(angle - p.body), use_foul)
+    p.neck_act = NA_POINT               # executeV14: Neck_TurnToPoint(ball + the tackle's ball velocity)
+    p.neck_px = b.x + bvx
+    p.neck_py = b.y + bvy
     return True
 
 

@@ -69,10 +69,12 @@ MAX_POWER = 100.0                 # kick power
 MIN_POWER = 0.0
 MAX_MOMENT = 180.0
 MIN_MOMENT = -180.0
-# the neck and the view (no effect under fullstate, but librcsc's body actions read them)
+# the neck and the view (engine/vision.py: what the agents have seen lately, which Force_Pass reads)
 MAX_NECK_ANGLE = 90.0
 MIN_NECK_ANGLE = -90.0
-VISIBLE_ANGLE = 90.0              # librcsc ViewWidth::width(NORMAL) without synch_see
+MAX_NECK_MOMENT = 180.0
+MIN_NECK_MOMENT = -180.0
+VISIBLE_ANGLE = 90.0              # server visible_angle: librcsc ViewWidth::width(NORMAL) without synch_see
 
 # --- stamina (stamina_max, stamina_inc_max, recover_*, effort_*, stamina_capacity) ----------------
 STAMINA_MAX = 8000.0

@@ -30,15 +30,11 @@ Routes live in a (n, N_ROUTE_FIELDS) float array, columns ``R_*``.
 World-model pieces: offsideLineX and ourDefenseLineX are read from the player record, where
 :func:`hfo_sim.engine.strategy.update_lines` (librcsc WorldModel::updateJustBeforeDecision, with
 its smoothing by last cycle's value) stores them once per cycle before the decision: the driver
-must call it first. WorldModel::getPlayerNearestTo, existOpponentIn(Sector2D) and dirRangeCount
-are ported here.
-Choice (affects decisions): ``dirRangeCount`` reads the agent's visual-memory counts per 5-degree
-direction (cycles since the direction was in the view cone, capped at 10), which depend on the
-neck and view-width actions we do not model. We take every direction as seen this cycle
-(count 0): lead and through passes are never dropped for "low direction accuracy"
-(max_count > 9 or ave_count > 3) and dir_conf_rate is 1. In HFO the agent's Neck_TurnToBallOrScan
-scans, so directions far from the face can have counts up to 10, which drops some lead/through
-passes and scales scores by 0.95**count.
+must call it first. WorldModel::getPlayerNearestTo and existOpponentIn(Sector2D) are ported here.
+``dirRangeCount`` reads the passer's per-direction counts (cycles since a 5-degree direction
+was last in a view cone, up to 10; :mod:`hfo_sim.engine.vision`): lead and through passes
+toward directions with max_count > 9 or ave_count > 3 are dropped ("low direction
+accuracy"), and every route's score is scaled by 0.95 ** max_count toward its receive point.
 
 Fullstate simplifications: posCount = velCount = 0, no ghosts: the receiver's velocity is
 always used (base position = pos + vel / player_decay), virtual dashes are 0, pos_conf_rate 1.
@@ -58,7 +54,7 @@ Ported (bhv_force_pass.cpp unless noted):
 - Force_Pass::verify_through_pass        -> :func:`verify_through_pass`
 - Force_Pass::evaluate_routes            -> :func:`evaluate_routes`
 - Force_Pass::can_kick_by_one_step       -> :func:`can_kick_by_one_step`
-- librcsc WorldModel::dirRangeCount (assumed counts)             -> :func:`dir_range_count`
+- librcsc WorldModel::dirRangeCount                             -> :func:`hfo_sim.engine.vision.dir_range_count`
 
 Units: metres, m/cycle, degrees.
 """
@@ -74,6 +70,7 @@ from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (angle_diff, atan2_deg, calc_first_term_geom_series_last,
                                  calc_length_geom_series, dist, dist2, normalize_angle, polar, rotate)
 from hfo_sim.engine.kicking import smart_kick
+from hfo_sim.engine.vision import dir_range_count
 from hfo_sim.engine.world import is_kickable, is_opponent, is_teammate, self_kick_rate, sorted_from
 
 # --- route record columns ------------------------------------------------------------------------
@@ -144,9 +141,6 @@ KICK_MAX_STEP = 3
 MESSAGE_TARGET_BUF = 1.0         # PassMessage: receive point 1 m beyond the target
 ROUTES_PER_RECEIVER = 3 + 2 * LEAD_MAX_COUNT + THROUGH_DASH_LOOP * THROUGH_ANGLE_LOOP   # 43
 
-# Choice: every direction counts as seen this cycle (see the module docstring)
-ASSUMED_DIR_COUNT = 0
-
 # --- librcsc world-model constants ---------------------------------------------------------------
 _THEIR_PENALTY_AREA_LINE_X = P.PITCH_HALF_LENGTH - P.PENALTY_AREA_LENGTH    # 36
 _PENALTY_AREA_WIDTH = 2.0 * P.PENALTY_AREA_HALF_WIDTH                     # 40.32
@@ -169,12 +163,6 @@ def offside_line_x(f, k):
 def our_defense_line_x(f, k):
     """WorldModel::ourDefenseLineX of player k: the value :func:`hfo_sim.engine.strategy.update_lines` stored this cycle."""
     return f.pl[k].our_defense_line_x
-
-
-@njit(cache=True)
-def dir_range_count(angle, width):
-    """WorldModel::dirRangeCount -> (max_count, ave_count). Choice: every direction seen this cycle (0, 0)."""
-    return ASSUMED_DIR_COUNT, ASSUMED_DIR_COUNT
 
 
 @njit(cache=True)
@@ -431,7 +419,7 @@ def create_lead_pass(f, k, r, routes, n):
                     target_angle = normalize_angle(receiver_angle - total_add_angle_abs)
                 else:
                     target_angle = normalize_angle(receiver_angle + total_add_angle_abs)
-                max_count, ave_count = dir_range_count(target_angle, DIR_RANGE_WIDTH)
+                max_count, _, ave_count = dir_range_count(f, k, target_angle, DIR_RANGE_WIDTH)
                 if max_count > DIR_MAX_COUNT_THR or ave_count > DIR_AVE_COUNT_THR:
                     continue
                 dx, dy = polar(receiver_dist, target_angle)
@@ -508,7 +496,7 @@ def create_through_pass(f, k, r, routes, n):
                 rely = ty - f.ball.y
                 target_dist = math.sqrt(relx * relx + rely * rely)
                 target_angle = atan2_deg(rely, relx)
-                max_count, ave_count = dir_range_count(target_angle, DIR_RANGE_WIDTH)
+                max_count, _, ave_count = dir_range_count(f, k, target_angle, DIR_RANGE_WIDTH)
                 if max_count > DIR_MAX_COUNT_THR or ave_count > DIR_AVE_COUNT_THR:
                     ok = False
                 elif target_dist > MAX_THROUGH_PASS_DIST:
@@ -590,7 +578,7 @@ def evaluate_routes(f, k, routes, n):
         x_diff_rate = EVAL_X_RATE ** max(0.0, EVAL_X_DIFF - (rx - s.x))
         receiver_move_rate = 1.0
         pos_conf_rate = EVAL_POS_CONF_RATE ** 0
-        max_count, _ = dir_range_count(atan2_deg(ry - s.y, rx - s.x), DIR_RANGE_WIDTH)
+        max_count, _, _ = dir_range_count(f, k, atan2_deg(ry - s.y, rx - s.x), DIR_RANGE_WIDTH)
         dir_conf_rate = EVAL_DIR_CONF_RATE ** max_count
         offense_rate = EVAL_OFFENSE_RATE ** max(EVAL_OFFENSE_MIN_Y, abs(ry - f.ball.y))
         front_space_rate = EVAL_FRONT_SPACE_RATE if front else 1.0

@@ -43,6 +43,7 @@ from hfo_sim.engine.server import server_cycle
 from hfo_sim.engine.shoot import do_smart_kick
 from hfo_sim.engine.state import SIDE_OFFENSE, Field
 from hfo_sim.engine.strategy import update_lines
+from hfo_sim.engine.vision import set_default_actions, vision_act, vision_sense
 from hfo_sim.engine.world import command_catch, command_dash, command_turn, is_kickable
 
 # high-level actions (values of hfo_sim.constants.Action, plus NOOP)
@@ -81,23 +82,26 @@ def pass_receiver(f, k, far):
 def attacker_act(f, k, action):
     """Agent::actionImpl of HFO for attacker k and a high-level action; returns the action's status."""
     f.pl[k].action = action
+    set_default_actions(f.pl[k])
+    ok = False                                     # NOOP
     if action == SHOOT:
-        return do_smart_kick(f, k)
-    if action == PASS_NEAR or action == PASS_FAR:
+        ok = do_smart_kick(f, k)
+    elif action == PASS_NEAR or action == PASS_FAR:
         r = pass_receiver(f, k, action == PASS_FAR)
-        if r < 0:
-            return False
-        return do_pass_to(f, k, r)
-    if action == DRIBBLE:
-        return do_dribble(f, k)
-    if action == MOVE:
-        return bhv_basic_move(f, k)
-    return False                                   # NOOP
+        if r >= 0:
+            ok = do_pass_to(f, k, r)
+    elif action == DRIBBLE:
+        ok = do_dribble(f, k)
+    elif action == MOVE:
+        ok = bhv_basic_move(f, k)
+    vision_act(f, k)
+    return ok
 
 
 @njit(cache=True)
 def update_world_models(f, m):
     """Every agent's per-cycle world-model update; the defense's on the mirrored field ``m``, refreshed here."""
+    vision_sense(f)
     n = f.pl.shape[0]
     for k in range(n):
         if f.pl[k].enabled and f.pl[k].side == SIDE_OFFENSE:

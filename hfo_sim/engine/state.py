@@ -44,6 +44,27 @@ CMD_TACKLE = 5    # cmd_a: direction relative to the body (deg), cmd_b: 1.0 asks
 #: ``catch_time`` of a player that has not caught in this trial: every catch is allowed
 CATCH_TIME_NEVER = -1000
 
+# view widths (librcsc ViewWidth; cones of 45, 90, 180 deg without synch_see, engine/vision.py)
+NARROW = 0
+NORMAL = 1
+WIDE = 2
+# a view action a behaviour sets for this cycle (PlayerAgent::setViewAction)
+VA_NONE = 0          # none: the width stays
+VA_TACTICAL = 1      # agent2d View_Tactical
+VA_SYNCH = 2         # librcsc View_Synch (narrow for the HFO agent)
+VA_NORMAL = 3        # View_Normal
+VA_WIDE = 4          # View_Wide
+# a neck action a behaviour sets for this cycle (PlayerAgent::setNeckAction)
+NA_NONE = 0          # no turn_neck
+NA_SCAN = 1          # Neck_ScanField
+NA_BALL_OR_SCAN = 2  # Neck_TurnToBallOrScan(neck_thr)
+NA_TURN_TO_BALL = 3  # Neck_TurnToBall
+NA_OFF_INTERCEPT = 4  # agent2d Neck_OffensiveInterceptNeck
+NA_GOALIE_OR_SCAN = 5  # Neck_TurnToGoalieOrScan(neck_thr)
+NA_RECEIVER = 6      # agent2d Neck_TurnToReceiver (a dribble chain)
+NA_POINT = 7         # Neck_TurnToPoint(neck_px, neck_py)
+DIR_DIVS = 72        # librcsc WorldModel::DIR_CONF_DIVS: directions of 5 degrees
+
 SIDE_OFFENSE = 1  # rcssserver LEFT
 SIDE_DEFENSE = -1  # rcssserver RIGHT
 
@@ -82,6 +103,16 @@ PLAYER = np.dtype([
     # librcsc SelfObject::catchTime(): the cycle (game.time) the goalie's world model dates its
     # last catch to (the cycle after the catch command); CATCH_TIME_NEVER before any catch
     ("catch_time", "i4"),
+    # --- vision (engine/vision.py; attackers only): per agent process and server player, kept across trials
+    ("neck", "f8"),             # neck angle relative to the body (deg, -90..90), as the server committed it
+    ("view_width", "i1"),       # view width (NARROW, NORMAL, WIDE)
+    ("see_calls", "i1"),        # rcssserver VisualSenderPlayer's call counter
+    ("see_till", "i2"),         # librcsc SeeState::cyclesTillNextSee
+    ("seen_now", "b1"),         # a see message arrived this cycle before the decision
+    ("dir_count", "i1", (DIR_DIVS,)),   # librcsc WorldModel::dirCount: cycles since each direction was seen
+    ("chain_ready", "b1"),      # agent2d ActionChainHolder::initialized(): the agent has run DRIBBLE
+    ("view_act", "i1"), ("neck_act", "i1"), ("neck_thr", "i1"),   # this cycle's view / neck action
+    ("neck_px", "f8"), ("neck_py", "f8"),                           # its point (NA_POINT)
 ], align=True)
 
 BALL = np.dtype([
@@ -104,6 +135,8 @@ GAME = np.dtype([
     ("rng", "u8", (4,)),
     # tallies of the trial
     ("kicks", "i4"),
+    # server cycles since the field was made (not reset by trials): the phase of the see timing
+    ("server_time", "i4"),
 ], align=True)
 
 #: librcsc InterceptInfo (rcsc/player/intercept_table.h): one way for the agent to get the ball.
@@ -187,6 +220,9 @@ class Batch:
         pl["recovery"] = 1.0
         pl["capacity"] = P.STAMINA_CAPACITY
         pl["catch_time"] = CATCH_TIME_NEVER
+        pl["view_width"] = NORMAL          # rcssserver Player() and librcsc SeeState() start normal
+        pl["see_till"] = 100         # SeeState(): M_cycles_till_next_see( 100 )
+        pl["dir_count"] = 10         # WorldModel(): 1000, min(10, count + 1) at the first update
         g = self.game
         g["n_off"] = n_off
         g["n_def"] = n_def

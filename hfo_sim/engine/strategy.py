@@ -112,7 +112,7 @@ THEIR_PENALTY_LINE_X = P.PENALTY_AREA_X    # theirPenaltyAreaLineX() = 36
 # --------------------------------------------------------------------------- world model
 
 @njit(cache=True)
-def _nearest_to_ball(f, k, opponents):
+def nearest_to_ball(f, k, opponents):
     """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none."""
     best = -1
     best_d2 = 0.0
@@ -134,7 +134,7 @@ def exist_kickable_teammate(f, k):
     < kickable_area (1.085 m, strict), no buffer. Under fullstate no player is a ghost or
     out of date; tackling players would be skipped (the engine has no tackle).
     """
-    j = _nearest_to_ball(f, k, False)
+    j = nearest_to_ball(f, k, False)
     if j < 0:
         return False
     d = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
@@ -148,7 +148,7 @@ def exist_kickable_opponent(f, k):
     Kickable if its distance to the ball < kickable_area + min(0.25, 0.02 * ball distance
     from self) + min(0.25, 0.02 * its distance from self) (strict).
     """
-    j = _nearest_to_ball(f, k, True)
+    j = nearest_to_ball(f, k, True)
     if j < 0:
         return False
     p = f.pl[k]

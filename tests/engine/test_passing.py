@@ -13,10 +13,12 @@ from hfo_sim.engine.strategy import update_lines
 
 def scene(mates=((20.0, 0.0),), defenders=((45.0, 20.0),), passer=(10.0, 0.0)):
     """Passer in slot 0 with the ball 0.6 m ahead (body 0), teammates, the goalie at (52, 0) facing -x,
-    then field defenders (all facing -x, at rest)."""
+    then field defenders (all facing -x, at rest). The passer has seen every direction this cycle
+    (its direction counts are 0; tests/engine/test_vision.py covers the others)."""
     n_off = 1 + len(mates)
     B = Batch(1, n_off, 1 + len(defenders), noise=False)
     pl = B.players[0]
+    pl["dir_count"] = 0
     pl[0]["x"], pl[0]["y"], pl[0]["body"] = passer[0], passer[1], 0.0
     for i, (x, y) in enumerate(mates):
         pl[1 + i]["x"], pl[1 + i]["y"], pl[1 + i]["body"] = x, y, 0.0
