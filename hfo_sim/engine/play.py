@@ -2,6 +2,8 @@
 
 What each player does in a cycle, in the order the platform's processes do it:
 
+- every attacker counts the cycle and takes the see messages that arrive before its
+  decision (:func:`hfo_sim.engine.vision.vision_sense`);
 - every agent updates its world model (librcsc ``WorldModel::updateJustBeforeDecision``:
   the defense and offside lines, :func:`hfo_sim.engine.strategy.update_lines`, and who
   kicked last, :func:`hfo_sim.engine.intercept.update_last_kicker`; the intercept table
@@ -11,7 +13,9 @@ What each player does in a cycle, in the order the platform's processes do it:
   (:func:`hfo_sim.engine.shoot.do_smart_kick`), PASS = ``doPassTo`` to the nearest or
   farthest teammate (:func:`hfo_sim.engine.passing.do_pass_to`), DRIBBLE = ``doDribble``
   (:func:`hfo_sim.engine.dribble.do_dribble`), MOVE = ``doMove``
-  (:func:`hfo_sim.engine.basic_move.bhv_basic_move`), NOOP = no body command;
+  (:func:`hfo_sim.engine.basic_move.bhv_basic_move`), NOOP = no body command; then its
+  view and neck actions and the see after the decision
+  (:func:`hfo_sim.engine.vision.vision_act`);
 - the goalie plays agent2d's ``RoleGoalie`` (:func:`hfo_sim.engine.goalie.goalie_act`)
   on the field turned by 180 degrees (:mod:`hfo_sim.engine.frame`), as the server
   shows it to the right side;

@@ -8,14 +8,16 @@ the goalie, if any, is the first defense slot), one ball and one game record.
   acceleration pushed by this cycle's commands (m/cycle^2), body direction (degrees,
   [-180, 180)), stamina, effort, recovery, stamina capacity, identity (side +1/-1,
   uniform number, goalie), the catch ban (cycles), the tackle freeze (cycles),
-  this cycle's collision flags,
+  this cycle's collision flags, an attacker's vision (neck, view width, librcsc's
+  per-direction counts: :mod:`hfo_sim.engine.vision`),
   the body command chosen for this cycle (``cmd``, ``cmd_a``, ``cmd_b``: see
   :mod:`hfo_sim.engine.server`) and what the behaviours remember between cycles
   (e.g. the goalie's last catch time, ``catch_time``).
 - ``ball[b]`` (:data:`BALL`): position, velocity, pushed acceleration, collision flag.
 - ``game[b]`` (:data:`GAME`): the trial (server time since the trial began, status,
-  the referee's memory), the settings (frames per trial, untouched time, noise on or
-  off) and the field's own random stream (xoshiro256** state, :mod:`hfo_sim.engine.rng`).
+  the referee's memory), the server cycles since the field was made (``server_time``),
+  the settings (frames per trial, untouched time, noise on or off) and the field's own
+  random stream (xoshiro256** state, :mod:`hfo_sim.engine.rng`).
 - ``intercept[b, k]`` (:data:`INTERCEPT`), ``intercept_info[b, k, :]``
   (:data:`INTERCEPT_INFO`) and ``intercept_snap[b]``: the librcsc InterceptTable of the
   agent in slot k for the current cycle and the input snapshot it was computed from

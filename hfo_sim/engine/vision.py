@@ -143,6 +143,12 @@ def dir_count(f, k, angle):
 @njit(cache=True)
 def dir_range_count(f, k, angle, width):
     """WorldModel::dirRangeCount(angle, width) -> (max_count, sum_count, ave_count) of k's directions."""
+    return _range_count(f.pl[k].dir_count, angle, width)
+
+
+@njit(cache=True)
+def _range_count(counts, angle, width):
+    """dirRangeCount on one agent's count array."""
     a = angle
     if width > DIR_STEP:
         a = normalize_angle(a - width * 0.5)
@@ -151,7 +157,7 @@ def dir_range_count(f, k, angle, width):
     total = 0
     most = 0
     while add < width:
-        c = dir_count(f, k, a)
+        c = int(counts[dir_index(a)])
         total += c
         if c > most:
             most = c
@@ -175,6 +181,7 @@ def update_dir_count(f, k, face, width):
     (SelfObject::lastMove = velocity / player_decay, invalid after a collision).
     """
     p = f.pl[k]
+    counts = p.dir_count
     speed = math.sqrt(p.vx * p.vx + p.vy * p.vy)
     moved = not (p.collided_ball or p.collided_post) and speed / P.PLAYER_DECAY > LAST_MOVE_THR
     buf = DIR_STEP * 0.5 + 1.0 if moved else DIR_STEP * 0.5
@@ -188,7 +195,7 @@ def update_dir_count(f, k, face, width):
     while _left_of(d, right_limit):
         idx = int((d - 0.5 + 180.0) / DIR_STEP)
         idx = min(max(idx, 0), DIR_DIVS - 1)
-        p.dir_count[idx] = 0
+        counts[idx] = 0
         d = normalize_angle(d + DIR_STEP)
 
 
@@ -201,9 +208,10 @@ def vision_sense(f):
         p = f.pl[k]
         if not p.enabled or p.side != SIDE_OFFENSE:
             continue
+        counts = p.dir_count
         for i in range(DIR_DIVS):
-            if p.dir_count[i] < DIR_COUNT_MAX:
-                p.dir_count[i] += 1
+            if counts[i] < DIR_COUNT_MAX:
+                counts[i] += 1
         if p.see_till > 0:
             p.see_till -= 1            # SeeState::setNewCycle
         p.seen_now = False
@@ -338,12 +346,13 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     sol = normalize_angle(left_start + scan_range * 0.5)
     if scan_range < shrinked:
         return sol
+    counts = f.pl[k].dir_count
     size = int(np.rint(shrinked / DIR_STEP))
     window = np.empty(size, dtype=np.int64)
     tmp = left_start
     total = 0
     for i in range(size):
-        window[i] = dir_count(f, k, tmp)
+        window[i] = counts[dir_index(tmp)]
         total += window[i]
         tmp = normalize_angle(tmp + DIR_STEP)
     head = 0
@@ -367,7 +376,7 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
         total -= window[head]
         add += DIR_STEP
         tmp = normalize_angle(tmp + DIR_STEP)
-        c = dir_count(f, k, tmp)
+        c = int(counts[dir_index(tmp)])
         window[head] = c
         total += c
         head = (head + 1) % size
@@ -448,8 +457,8 @@ def turn_to_ball(f, k, w, nx, ny, nb, bx, by):
             buf = max(0.0, width * 0.5 - 20.0)
     left = min(max(normalize_angle(rel - buf), P.MIN_NECK_ANGLE), P.MAX_NECK_ANGLE)
     right = min(max(normalize_angle(rel + buf), P.MIN_NECK_ANGLE), P.MAX_NECK_ANGLE)
-    _, left_sum, _ = dir_range_count(f, k, nb + left, width)
-    _, right_sum, _ = dir_range_count(f, k, nb + right, width)
+    _, left_sum, _ = _range_count(p.dir_count, nb + left, width)
+    _, right_sum, _ = _range_count(p.dir_count, nb + right, width)
     if left_sum > right_sum:
         return normalize_angle(left - p.neck)
     return normalize_angle(right - p.neck)
