@@ -65,7 +65,7 @@ from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import atan2_deg, inertia_n_step_point, is_left_of, normalize_angle
-from hfo_sim.engine.intercept import fastest_opponent, opponent_reach_cycle, self_reach_cycle, teammate_reach_cycle
+from hfo_sim.engine.intercept import fastest_opponent, update_intercept
 from hfo_sim.engine.player_type import dash_dir_rate
 from hfo_sim.engine.shoot import C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
 from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN, NA_NONE,
@@ -128,7 +128,13 @@ def visual_call(p):
 @njit(cache=True)
 def dir_index(angle):
     """The slot of a direction in WorldModel::dirCount (out of range -> 0, as the source)."""
-    idx = int((normalize_angle(angle) - 0.5 + 180.0) / DIR_STEP)
+    return _slot(normalize_angle(angle))
+
+
+@njit(cache=True)
+def _slot(angle):
+    """dir_index of an angle already normalised to [-180, 180]."""
+    idx = int((angle - 0.5 + 180.0) / DIR_STEP)
     if idx < 0 or idx > DIR_DIVS - 1:
         idx = 0
     return idx
@@ -149,15 +155,13 @@ def dir_range_count(f, k, angle, width):
 @njit(cache=True)
 def _range_count(counts, angle, width):
     """dirRangeCount on one agent's count array."""
-    a = angle
-    if width > DIR_STEP:
-        a = normalize_angle(a - width * 0.5)
+    a = normalize_angle(angle - width * 0.5 if width > DIR_STEP else angle)
     add = 0.0
     n = 0
     total = 0
     most = 0
     while add < width:
-        c = int(counts[dir_index(a)])
+        c = int(counts[_slot(a)])
         total += c
         if c > most:
             most = c
@@ -277,7 +281,9 @@ def queued_next_ball_pos(f, k):
 @njit(cache=True)
 def view_tactical(f, k, nx, ny, nb, bx, by):
     """View_Tactical::doDefault for a field player (HFO src/view_tactical.cpp): the width it asks for."""
-    n = min(self_reach_cycle(f, k), min(teammate_reach_cycle(f, k), opponent_reach_cycle(f, k)))
+    update_intercept(f, k)
+    t = f.ic[k]
+    n = min(t.self_reach, min(t.mate_reach, t.opp_reach))
     vx, vy = wm_ball_velocity(f, k)
     px, py = inertia_n_step_point(f.ball.x, f.ball.y, vx, vy, n, P.BALL_DECAY)
     ball_dist = math.sqrt((px - nx) ** 2 + (py - ny) ** 2)
@@ -347,12 +353,14 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     if scan_range < shrinked:
         return sol
     counts = f.pl[k].dir_count
+    ch = math.cos(math.radians(0.5 * width))
+    sh = math.sin(math.radians(0.5 * width))
     size = int(np.rint(shrinked / DIR_STEP))
     window = np.empty(size, dtype=np.int64)
     tmp = left_start
     total = 0
     for i in range(size):
-        window[i] = counts[dir_index(tmp)]
+        window[i] = counts[_slot(tmp)]
         total += window[i]
         tmp = normalize_angle(tmp + DIR_STEP)
     head = 0
@@ -363,20 +371,21 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
         if total > best:
             ok = True
             if consider_pitch:
-                for side in range(3):
-                    a = angle + (0.0 if side == 0 else (-0.5 * width if side == 1 else 0.5 * width))
-                    fx = nx + SCAN_FACE_DIST * math.cos(math.radians(a))
-                    fy = ny + SCAN_FACE_DIST * math.sin(math.radians(a))
-                    if not _on_pitch(fx, fy, 0.0 if side == 0 else 3.0):
-                        ok = False
-                        break
+                # the face point, then the view's left and right edges (angle -+ width / 2), 20 m away
+                ca = math.cos(math.radians(angle))
+                sa = math.sin(math.radians(angle))
+                ok = _on_pitch(nx + SCAN_FACE_DIST * ca, ny + SCAN_FACE_DIST * sa, 0.0)
+                if ok:
+                    ok = _on_pitch(nx + SCAN_FACE_DIST * (ca * ch + sa * sh), ny + SCAN_FACE_DIST * (sa * ch - ca * sh), 3.0)
+                if ok:
+                    ok = _on_pitch(nx + SCAN_FACE_DIST * (ca * ch - sa * sh), ny + SCAN_FACE_DIST * (sa * ch + ca * sh), 3.0)
             if ok:
                 sol = angle
                 best = total
         total -= window[head]
         add += DIR_STEP
         tmp = normalize_angle(tmp + DIR_STEP)
-        c = int(counts[dir_index(tmp)])
+        c = int(counts[_slot(tmp)])
         window[head] = c
         total += c
         head = (head + 1) % size
@@ -566,8 +575,9 @@ def offensive_intercept_neck(f, k, w, nx, ny, nb, bx, by):
         j = fastest_opponent(f, k)
         if j >= 0:
             return True, ball_and_player(f, k, w, nx, ny, nb, bx, by, j), w
-    self_min = self_reach_cycle(f, k)
-    opp_min = opponent_reach_cycle(f, k)
+    update_intercept(f, k)
+    self_min = f.ic[k].self_reach
+    opp_min = f.ic[k].opp_reach
     ball_safety = True
     in_visible = False
     if math.sqrt((bx - nx) ** 2 + (by - ny) ** 2) < VISIBLE_DISTANCE - 0.5:
