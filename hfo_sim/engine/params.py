@@ -75,6 +75,7 @@ MIN_NECK_ANGLE = -90.0
 MAX_NECK_MOMENT = 180.0
 MIN_NECK_MOMENT = -180.0
 VISIBLE_ANGLE = 90.0              # server visible_angle: librcsc ViewWidth::width(NORMAL) without synch_see
+VISIBLE_DISTANCE = 3.0           # server visible_distance
 
 # --- stamina (stamina_max, stamina_inc_max, recover_*, effort_*, stamina_capacity) ----------------
 STAMINA_MAX = 8000.0

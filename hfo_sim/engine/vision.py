@@ -64,21 +64,20 @@ import numpy as np
 from numba import njit
 
 from hfo_sim.engine import params as P
-from hfo_sim.engine.geom import atan2_deg, inertia_n_step_point, is_left_of, normalize_angle
+from hfo_sim.engine.geom import atan2_deg, is_left_of, normalize_angle
 from hfo_sim.engine.intercept import fastest_opponent, update_intercept
-from hfo_sim.engine.player_type import dash_dir_rate
+from hfo_sim.engine.player_type import dash_dir_rate, dash_rate, effective_turn
 from hfo_sim.engine.shoot import C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
-from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN, NA_NONE,
+from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN,
                                   NA_OFF_INTERCEPT, NA_POINT, NA_RECEIVER, NA_SCAN, NA_TURN_TO_BALL, NARROW,
                                   NORMAL, SIDE_OFFENSE, VA_NONE, VA_NORMAL, VA_SYNCH, VA_TACTICAL, VA_WIDE, WIDE)
 from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, nearest_to_ball,
-                                     wm_ball_velocity)
+                                     wm_ball_inertia_point, wm_ball_velocity)
 from hfo_sim.engine.world import ball_dist_from, opponent_goalie, self_kick_rate
 
 DIR_STEP = 360.0 / DIR_DIVS   # 5 deg
 DIR_COUNT_MAX = 10            # WorldModel::update: min(10, count + 1)
 LAST_MOVE_THR = 0.5           # updateDirCount: a wider buffer after a move of more than 0.5 m
-VISIBLE_DISTANCE = 3.0        # server visible_distance
 GOALIE_RECT = (P.PITCH_HALF_LENGTH - 3.0, P.PITCH_HALF_LENGTH + 7.0, -15.0, 15.0)   # Neck_ScanField
 SCAN_FACE_DIST = 20.0         # calcAngleDefault: face points 20 m away
 SHOOT_NECK_ANGLE_BUF = 10.0   # Neck_OffensiveInterceptNeck::doTurnNeckToShootPoint
@@ -138,12 +137,6 @@ def _slot(angle):
     if idx < 0 or idx > DIR_DIVS - 1:
         idx = 0
     return idx
-
-
-@njit(cache=True)
-def dir_count(f, k, angle):
-    """WorldModel::dirCount: cycles since direction ``angle`` was last seen by k (0..10)."""
-    return int(f.pl[k].dir_count[dir_index(angle)])
 
 
 @njit(cache=True)
@@ -242,7 +235,7 @@ def queued_next_self_pos(f, k):
     vx = p.vx
     vy = p.vy
     if p.cmd == CMD_DASH:
-        mag = min(abs(p.cmd_a * dash_dir_rate(p.cmd_b) * p.effort * P.DASH_POWER_RATE), P.PLAYER_ACCEL_MAX)
+        mag = min(abs(p.cmd_a * dash_dir_rate(p.cmd_b) * dash_rate(p.effort)), P.PLAYER_ACCEL_MAX)
         a = p.body + p.cmd_b + (180.0 if p.cmd_a < 0.0 else 0.0)
         vx += mag * math.cos(math.radians(a))
         vy += mag * math.sin(math.radians(a))
@@ -258,8 +251,7 @@ def queued_next_self_body(f, k):
     """ActionEffector::queuedNextSelfBody: body + this cycle's turn after inertia."""
     p = f.pl[k]
     if p.cmd == CMD_TURN:
-        speed = math.sqrt(p.vx * p.vx + p.vy * p.vy)
-        return normalize_angle(p.body + p.cmd_a / (1.0 + speed * P.INERTIA_MOMENT))
+        return normalize_angle(p.body + effective_turn(p.cmd_a, math.sqrt(p.vx * p.vx + p.vy * p.vy)))
     return p.body
 
 
@@ -283,9 +275,7 @@ def view_tactical(f, k, nx, ny, nb, bx, by):
     """View_Tactical::doDefault for a field player (HFO src/view_tactical.cpp): the width it asks for."""
     update_intercept(f, k)
     t = f.ic[k]
-    n = min(t.self_reach, min(t.mate_reach, t.opp_reach))
-    vx, vy = wm_ball_velocity(f, k)
-    px, py = inertia_n_step_point(f.ball.x, f.ball.y, vx, vy, n, P.BALL_DECAY)
+    px, py = wm_ball_inertia_point(f, k, min(t.self_reach, min(t.mate_reach, t.opp_reach)))
     ball_dist = math.sqrt((px - nx) ** 2 + (py - ny) ** 2)
     if ball_dist > 40.0:
         return WIDE
@@ -455,7 +445,7 @@ def turn_to_ball(f, k, w, nx, ny, nb, bx, by):
         return scan_field(f, k, w, nx, ny, nb)
     buf = max(0.0, width * 0.5 - 10.0)
     ball_dist = math.sqrt((bx - nx) ** 2 + (by - ny) ** 2)
-    if VISIBLE_DISTANCE * 0.7 < ball_dist < 15.0:
+    if P.VISIBLE_DISTANCE * 0.7 < ball_dist < 15.0:
         near = exist_kickable_teammate(f, k) or exist_kickable_opponent(f, k)
         for opponents in (True, False):
             j = nearest_to_ball(f, k, opponents)
@@ -479,7 +469,7 @@ def ball_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     within 2.8 m, or the neck cannot bring it into view; else Neck_TurnToBall."""
     if 0 <= count_thr:
         return scan_field(f, k, w, nx, ny, nb)
-    if math.sqrt((bx - nx) ** 2 + (by - ny) ** 2) < VISIBLE_DISTANCE - 0.2:
+    if math.sqrt((bx - nx) ** 2 + (by - ny) ** 2) < P.VISIBLE_DISTANCE - 0.2:
         return scan_field(f, k, w, nx, ny, nb)
     if abs(normalize_angle(atan2_deg(by - ny, bx - nx) - nb)) > P.MAX_NECK_ANGLE + view_angle(w) * 0.5 + 2.0:
         return scan_field(f, k, w, nx, ny, nb)
@@ -506,7 +496,7 @@ def goalie_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     gx = q.x + q.vx
     gy = q.y + q.vy
     ga = atan2_deg(gy - ny, gx - nx)
-    if math.sqrt((gx - nx) ** 2 + (gy - ny) ** 2) < VISIBLE_DISTANCE - 1.0 \
+    if math.sqrt((gx - nx) ** 2 + (gy - ny) ** 2) < P.VISIBLE_DISTANCE - 1.0 \
             or abs(normalize_angle(ga - nb)) > P.MAX_NECK_ANGLE + half - 7.0:
         return ball_or_scan(f, k, w, nx, ny, nb, bx, by, 0)
     target = normalize_angle(ga - (half - 7.0) if gy < ny else ga + (half - 7.0))
@@ -580,7 +570,7 @@ def offensive_intercept_neck(f, k, w, nx, ny, nb, bx, by):
     opp_min = f.ic[k].opp_reach
     ball_safety = True
     in_visible = False
-    if math.sqrt((bx - nx) ** 2 + (by - ny) ** 2) < VISIBLE_DISTANCE - 0.5:
+    if math.sqrt((bx - nx) ** 2 + (by - ny) ** 2) < P.VISIBLE_DISTANCE - 0.5:
         in_visible = True
         if opp_min <= 1:
             ball_safety = False
