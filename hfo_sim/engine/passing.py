@@ -550,8 +550,10 @@ def evaluate_routes(f, k, routes, n):
     opp_dist_rate = 0.99**max(0, 30 - nearest opponent's distance to the receive point),
     x_diff_rate = 0.98**max(0, 30 - (receive x - kicker x)), offense_rate =
     0.98**max(5, |receive y - ball y|), front_space_rate = 0.95 when an opponent stands within
-    10 m of the receive point in the global directions -45..45 degrees. pos_conf and dir_conf
-    are 1 (fullstate; directions assumed seen).
+    10 m of the receive point in the global directions -45..45 degrees. pos_conf is 1
+    (fullstate: posCount 0); dir_conf = 0.95**max_count, the largest count (cycles since
+    seen, 0 to 10) of the passer's 5-degree directions in the 20 degrees centred on the
+    kicker->receive point direction (``dirRangeCount``).
     """
     s = f.pl[k]
     for i in range(n):
