@@ -33,9 +33,8 @@ from hfo_sim.engine.intercept import (NO_FACE, body_intercept, opponent_reach_cy
                                       teammate_reach_cycle)
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
 from hfo_sim.engine.state import NA_BALL_OR_SCAN, NA_OFF_INTERCEPT, NA_TURN_TO_BALL
-from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, get_normal_dash_power,
-                                     strategy_home_position)
-from hfo_sim.engine.world import ball_dist_from
+from hfo_sim.engine.strategy import get_normal_dash_power, strategy_home_position
+from hfo_sim.engine.world import ball_dist_from, exist_kickable_opponent, exist_kickable_teammate
 
 TACKLE_MIN_PROB = 0.8      # Bhv_BasicMove: Bhv_BasicTackle( 0.8, 80.0 )
 INTERCEPT_CLOSE = 3        # self_min <= 3: intercept anyway

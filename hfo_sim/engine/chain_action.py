@@ -75,15 +75,15 @@ from hfo_sim.engine.dribble_generator import (D_DASH, D_DASH_POWER, D_KICK, D_SP
                                               short_dribble_courses)
 from hfo_sim.engine.field_analyzer import predict_player_turn_cycle
 from hfo_sim.engine.geom import RAD2DEG, angle_diff, atan2_deg, polar
-from hfo_sim.engine.intercept import exist_kickable_opponent, opponent_reach_cycle
+from hfo_sim.engine.intercept import opponent_reach_cycle
 from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import clear_ball, hold_ball
 from hfo_sim.engine.movement import turn_to_point
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia_final_point,
                                         player_inertia_point)
 from hfo_sim.engine.state import NA_GOALIE_OR_SCAN, NA_RECEIVER, NA_SCAN, VA_NORMAL
-from hfo_sim.engine.world import (command_dash, command_kick, command_turn, is_kickable, self_kick_rate,
-                                  sorted_from, speed_of)
+from hfo_sim.engine.world import (command_dash, command_kick, command_turn, exist_kickable_opponent, is_kickable,
+                                  self_kick_rate, sorted_from, speed_of)
 
 # --- intentions (player record int_kind) ---------------------------------------------------------
 INT_NONE = 0

@@ -69,14 +69,13 @@ from hfo_sim.engine.chain_action import (INT_NONE, INT_NORMAL_DRIBBLE, INT_TURN_
                                          bhv_chain_action, intention_turn_to_execute, intention_turn_to_finished)
 from hfo_sim.engine.dribble_generator import D_TX, D_TY, new_dribble_buffer
 from hfo_sim.engine.geom import angle_diff, atan2_deg, polar, rotate
-from hfo_sim.engine.intercept import exist_kickable_opponent, exist_kickable_teammate
 from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import kick_one_step, smart_kick
 from hfo_sim.engine.player_type import player_inertia_point, safety_dash_power
 from hfo_sim.engine.shoot import C_SPEED, C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
 from hfo_sim.engine.state import NA_BALL_OR_SCAN, NA_SCAN, VA_NORMAL, VA_SYNCH
-from hfo_sim.engine.world import (command_dash, command_turn, is_kickable, opponent_goalie, self_kick_rate,
-                                  sorted_from, speed_of)
+from hfo_sim.engine.world import (command_dash, command_turn, exist_kickable_opponent, exist_kickable_teammate,
+                                  is_kickable, opponent_goalie, self_kick_rate, sorted_from, speed_of)
 
 # --- IntentionNormalDribble ------------------------------------------------------------------------
 REACHED_DIST = 1.0                 # finished: ball and self within 1 m of the target

@@ -46,7 +46,7 @@ from hfo_sim.engine.field_analyzer import predict_player_turn_cycle
 from hfo_sim.engine.geom import atan2_deg, normalize_angle, polar, rotate
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, effective_turn, player_inertia_point,
                                         stamina_simulate_dash, stamina_simulate_wait)
-from hfo_sim.engine.world import is_kickable, self_kick_rate, sorted_from
+from hfo_sim.engine.world import is_kickable, is_tackling, self_kick_rate, sorted_from
 
 # --- course record columns ---------------------------------------------------------------------
 D_TX = 0            # target (trap) point
@@ -84,6 +84,7 @@ OPP_REACH_EPS = 0.001             # target_dist - control_area < 0.001: reachabl
 OPP_DASH_BUF = 0.2                # dash distance = target_dist - control_area / 2 - 0.2
 BONUS_X1 = 30.0                   # +1 step for trap points with x < 30 ...
 BONUS_X2 = 0.0                    # ... and +1 more for x < 0
+TACKLING_BONUS = -5               # a tackling opponent: bonus -5 instead
 
 MAX_DRIBBLE_COURSES = ANGLE_DIV * (MAX_DASH - MIN_DASH + 1) + 1   # + the queued dribble
 
@@ -323,7 +324,8 @@ def check_opponent(f, k, first_bx, first_by, trap_x, trap_y, dribble_step, opp_s
     after dribble_step cycles is within the control area reaches at once; otherwise its
     steps are cyclesToReachDistance(d - control/2 - 0.2) dashes plus the predicted turns
     (+1 when it must turn), and it reaches when steps - bonus <= dribble_step, the bonus
-    being 1 for trap x < 30 and 1 more for x < 0.
+    being 1 for trap x < 30 and 1 more for x < 0, or -5 for a tackling opponent
+    (:func:`hfo_sim.engine.world.is_tackling`).
     """
     p = f.pl[k]
     move_angle = atan2_deg(trap_y - first_by, trap_x - first_bx)
@@ -353,7 +355,9 @@ def check_opponent(f, k, first_bx, first_by, trap_x, trap_y, dribble_step, opp_s
             bonus += 1
         if trap_x < BONUS_X2:
             bonus += 1
-        # (tackling opponents and the posCount bonus do not occur under fullstate)
+        if is_tackling(o):
+            bonus = TACKLING_BONUS
+        # (the posCount bonus is 0 under fullstate)
         if n_step - bonus <= dribble_step:
             return False
     return True

@@ -57,8 +57,6 @@ Choices (where the source depends on what we do not model):
 - The world model's ball velocity (``wm.ball().vel()``) is the one librcsc decides with:
   zero when an opponent can kick the ball and the goalie cannot (every prediction of the
   goalie's behaviours uses it; the server's tackle uses the true one).
-- A tackling opponent (``tackle_cycles`` > 0, see :func:`_is_tackling`) is "isTackling" in
-  the tackle generator's reach prediction (+5 steps).
 
 In HFO the goalie never gets to clear: the referee ends the trial as soon as the ball is
 within its kickable area (1.085 m, HFORef::analyse) and the agent's kickable distance is
@@ -83,10 +81,9 @@ from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia
                                         player_inertia_point, safety_dash_power)
 from hfo_sim.engine.rng import drand
 from hfo_sim.engine.state import CMD_NONE, CMD_TACKLE, NA_POINT
-from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, wm_ball_inertia_point,
-                                     wm_ball_velocity)
+from hfo_sim.engine.strategy import wm_ball_inertia_point, wm_ball_velocity
 from hfo_sim.engine.world import (ball_angle_from, ball_dist_from, command_catch, command_dash, command_turn,
-                                  is_kickable, is_opponent)
+                                  exist_kickable_opponent, exist_kickable_teammate, is_kickable, is_opponent, is_tackling)
 
 # --------------------------------------------------------------------------- constants
 
@@ -305,17 +302,6 @@ def _ball_inertia_point(f, k, n_step):
 # --------------------------------------------------------------------------- world model
 
 @njit(cache=True)
-def _is_tackling(p):
-    """PlayerObject::isTackling, approximated by the server's tackle freeze.
-
-    Choice: librcsc's flag stays on until 8 cycles (tackle_cycles - 2) after the tackle
-    flag was last seen (PlayerObject::isTackling: tackleCount() <= 8), i.e. longer than
-    the freeze; HFO's attackers never tackle, so it never decides anything here.
-    """
-    return p.tackle_cycles > 0
-
-
-@njit(cache=True)
 def nearest_opponent_from_ball(f, k):
     """WorldModel::opponentsFromBall().front(): (slot, distance to the ball), (-1, 0) if none."""
     bx = f.ball.x
@@ -484,7 +470,7 @@ def _predict_opponent_reach_step(o, bx, by, bvx, bvy, move_angle, max_cycle):
         n_turn = field_analyzer.predict_player_turn_cycle(o.body, speed, target_dist,
                                                           atan2_deg(ball_y - iy, ball_x - ix), P.KICKABLE_AREA, True)
         n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
-        if _is_tackling(o):
+        if is_tackling(o):
             n_step += 5
         # n_step -= min(3, posCount()) : posCount is 0 under fullstate
         if n_step <= cycle:

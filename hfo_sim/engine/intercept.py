@@ -13,15 +13,16 @@ reach cycle, then turn cycles, as the source sorts it).
 Caching: a table is computed on first use in a cycle and reused by every behaviour of
 that agent in the same cycle. Validity is checked against a snapshot of everything the
 tables read (``f.ic_snap``: time, ball, noise, and per slot position, velocity, body,
-stamina, effort, recovery, capacity, enabled; and the agent's own last-kicker belief):
+stamina, effort, recovery, capacity, enabled, tackle freeze; and the agent's own last-kicker belief):
 any change (the next cycle, a trial reset, a scene edited by hand) recomputes, so no
 reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A
 mirrored field (:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own
 (sharing the real field's would stay correct but recompute at every switch of frame).
 
 Fullstate (HFO): every object is seen every cycle, so posCount / seenPosCount / velCount
-are 0, nobody is a ghost, nobody tackles (tackling is not modelled); the branches that
-depend on them collapse (noted where they change a decision). All players have the
+are 0 and nobody is a ghost; the branches that depend on them collapse (noted where they
+change a decision). A tackling player (:func:`hfo_sim.engine.world.is_tackling`, the
+fullstate's tackle flag) reaches the ball later by librcsc's tackle penalty. All players have the
 default player type, which the agents model with librcsc's compiled-in values
 (``params.AGENT_PLAYER_SPEED_MAX`` 1.2, ``AGENT_EXTRA_STAMINA`` 0). The agents know the
 server's noise parameters: ``ball_rand`` 0.05 and ``player_rand`` 0.1 times
@@ -61,8 +62,9 @@ Ported (librcsc as HFO pins it):
 - ``rcsc/player/player_intercept.cpp``: PlayerIntercept::predict,
   canReachAfterTurnDash, predictTurnCycle, canReachAfterDash, predictFinal;
 - ``rcsc/player/world_model.cpp``: updateLastKicker → :func:`update_last_kicker` (the other
-  world-model pieces, existKickableTeammate / existKickableOpponent, the opponent-control
-  effect and offsideLineX, are :mod:`hfo_sim.engine.strategy`'s);
+  world-model pieces: existKickableTeammate / existKickableOpponent are
+  :mod:`hfo_sim.engine.world`'s, the opponent-control effect and offsideLineX
+  :mod:`hfo_sim.engine.strategy`'s);
 - ``rcsc/action/body_intercept2009.cpp`` (Body_Intercept is its typedef): execute,
   doKickableOpponentCheck, getBestIntercept, doWaitTurn, doInertiaDash →
   :func:`body_intercept`.
@@ -84,8 +86,9 @@ from hfo_sim.engine.player_type import (cycles_to_reach_distance, dash_dir_rate,
                                         effective_turn, kick_rate, player_inertia_point, safety_dash_power,
                                         stamina_simulate_dash, stamina_simulate_wait)
 from hfo_sim.engine.state import INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT
-from hfo_sim.engine.strategy import exist_kickable_opponent, exist_kickable_teammate, wm_ball_velocity
-from hfo_sim.engine.world import command_dash, command_turn, is_kickable
+from hfo_sim.engine.strategy import wm_ball_velocity
+from hfo_sim.engine.world import (command_dash, command_turn, exist_kickable_opponent, exist_kickable_teammate,
+                                  is_kickable, tackle_penalty)
 
 # --- InterceptTable (intercept_table.cpp) -------------------------------------------------------
 MAX_CYCLE = 30                    # InterceptTable::MAX_CYCLE: ball positions predicted
@@ -419,12 +422,16 @@ def _pi_turn_cycle(q, cycle, control_area, bx, by):
 
 @njit(cache=True)
 def _pi_can_reach_after_dash(q, n_turn, max_dash, control_area, bx, by):
-    """PlayerIntercept::canReachAfterDash (posCount 0: the dash corrections are 0)."""
+    """PlayerIntercept::canReachAfterDash (posCount 0: the dash corrections are 0).
+
+    A tackling player needs :func:`~hfo_sim.engine.world.tackle_penalty` more dashes
+    (unless the ball comes within its control area by inertia alone).
+    """
     px, py = inertia_n_step_point(q.x, q.y, q.vx, q.vy, n_turn + max_dash, P.PLAYER_DECAY)
     d = math.sqrt((bx - px) ** 2 + (by - py) ** 2) - control_area
     if d < 0.0:
         return True
-    return cycles_to_reach_distance(d) <= max_dash
+    return cycles_to_reach_distance(d) + tackle_penalty(q) <= max_dash
 
 
 @njit(cache=True)
@@ -449,14 +456,15 @@ def _pi_predict_final(f, k, j, bc, nbc):
 def _pi_predict(f, k, j, bc, nbc, max_cycle):
     """PlayerIntercept::predict: the first cached cycle at which player j (seen by k) can control the ball.
 
-    From the lower bound |y| / real_speed_max of j's distance across the ball's path,
-    up to min(max_cycle, cache size) - 1; otherwise predictFinal.
+    From the lower bound |y| / real_speed_max of j's distance across the ball's path (plus
+    the tackle penalty of a tackling player), up to min(max_cycle, cache size) - 1;
+    otherwise predictFinal.
     """
     wvx, wvy = _bvel(f, k)
     q = f.pl[j]
     b = f.ball
     rx, ry = _rotate(q.x - b.x, q.y - b.y, -atan2_deg(wvy, wvx))
-    min_cycle = max(0, int(math.floor(abs(ry) / P.REAL_SPEED_MAX)))
+    min_cycle = max(0, int(math.floor(abs(ry) / P.REAL_SPEED_MAX)) + tackle_penalty(q))
     if min_cycle > max_cycle:
         return _pi_predict_final(f, k, j, bc, nbc)
     max_loop = min(max_cycle, nbc)
@@ -1313,7 +1321,7 @@ def update_last_kicker(f, k):
 
     Choices: "kicked" is ``p.kicked`` (a kick that took effect last cycle; librcsc's self
     flag is "my last command was a kick" and the fullstate 'k' flag lasts one to two
-    cycles after any kick command). Nobody tackles. The first update compares with
+    cycles after any kick command; a tackle command sets it too). The first update compares with
     librcsc's initial record (ball at rest at (0, 0)).
     """
     p = f.pl[k]
@@ -1383,7 +1391,8 @@ def _snapshot_check(f):
     for j in range(f.pl.shape[0]):
         q = f.pl[j]
         o = INTERCEPT_SNAP_HEAD + INTERCEPT_SNAP_SLOT * j
-        pv = (q.x, q.y, q.vx, q.vy, q.body, q.stamina, q.effort, q.recovery, q.capacity, 1.0 if q.enabled else 0.0)
+        pv = (q.x, q.y, q.vx, q.vy, q.body, q.stamina, q.effort, q.recovery, q.capacity, 1.0 if q.enabled else 0.0,
+              float(q.tackle_cycles))
         for i in range(INTERCEPT_SNAP_SLOT):
             if s[o + i] != pv[i]:
                 same = False

@@ -47,7 +47,9 @@ i.e. ``game.noise`` 0; the agent's kick_rand is always 0, a librcsc start-up qui
 
 Fullstate: every opponent is seen this cycle (posCount 0, body known), so the
 ``posCount() >= 8`` / ghost / ``bodyCount() <= 1`` branches always take the "known"
-side. Nobody tackles in HFO's engine (``isTackling()`` false). Keepaway mode is off.
+side. A tackling opponent (:func:`hfo_sim.engine.world.is_tackling`, the fullstate's tackle
+flag) interferes only by collision: a state or released ball within player_size + ball_size of
+it. Keepaway mode is off.
 
 Checked bit for bit against librcsc's own answers on random scenes, the table order
 included (tests/engine/test_kicking.py, data in tests/engine/kicking_reference.json).
@@ -63,7 +65,7 @@ from numba import njit
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import DEG2RAD, angle_diff, atan2_deg
 from hfo_sim.engine.player_type import kick_rate
-from hfo_sim.engine.world import self_kick_rate, sorted_from
+from hfo_sim.engine.world import is_tackling, self_kick_rate, sorted_from
 
 # --------------------------------------------------------------------------- constants of the source
 
@@ -461,6 +463,11 @@ def _check_interfere_at(f, opp, n_opp, sx, sy):
         nx = o.x + o.vx
         ny = o.y + o.vy
         opp_dist = math.sqrt((nx - sx) ** 2 + (ny - sy) ** 2)
+        if is_tackling(o):                   # frozen: it can only collide with the ball
+            if opp_dist < P.PLAYER_SIZE + P.BALL_SIZE:
+                flag |= KICKABLE
+                break
+            continue
         if o.goalie and _in_their_penalty_area(o.x, o.y) and _in_their_penalty_area(sx, sy):
             control_area = P.CATCHABLE_AREA
         else:
@@ -506,6 +513,10 @@ def _check_interfere_after_release(f, opp, n_opp, tx, ty, first_speed, cycle, sx
         if math.sqrt((o.x - bx) ** 2 + (o.y - by) ** 2) > OPPONENT_CONSIDER_DIST:
             break
         ox, oy = _player_inertia_point(o.x, o.y, o.vx, o.vy, cycle)
+        if is_tackling(o):                   # frozen: it can only collide with the ball
+            if (ball_x - ox) ** 2 + (ball_y - oy) ** 2 < (P.PLAYER_SIZE + P.BALL_SIZE) ** 2:
+                flag |= RELEASE_INTERFERE
+            continue
         if o.goalie and _in_their_penalty_area(ox, oy) and _in_their_penalty_area(ball_x, ball_y):
             control_area = P.CATCHABLE_AREA
         else:

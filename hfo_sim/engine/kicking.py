@@ -18,7 +18,6 @@ Ported (source file::function -> here):
 - basic_actions.cpp::Body_TurnToPoint::execute -> :func:`turn_to_point`
 - body_clear_ball2009.cpp::Body_ClearBall2009::execute, get_clear_course(_recursive),
   get_free_angle, get_minimum_evaluation -> :func:`clear_ball`, :func:`clear_course`
-- world_model.cpp::check_player_kickable (WorldModel::existKickableOpponent) -> :func:`exist_kickable_opponent`
 
 Units: metres, m/cycle, degrees. The field ``f`` is in the acting player's own frame
 (:mod:`hfo_sim.engine.frame`: their goal at x = +52.5, ours at -52.5). Under fullstate
@@ -44,7 +43,8 @@ from hfo_sim.engine.kick_table import (
     circle_ray_intersection,
     MAYBE_RELEASE_INTERFERE, RELEASE_INTERFERE)
 from hfo_sim.engine.player_type import kick_rate
-from hfo_sim.engine.world import command_kick, command_turn, is_kickable, self_kick_rate, sorted_from
+from hfo_sim.engine.world import (command_kick, command_turn, exist_kickable_opponent, is_kickable, is_tackling,
+                                 self_kick_rate, sorted_from)
 
 # --------------------------------------------------------------------------- constants of the source
 
@@ -87,9 +87,6 @@ STOP_MIN_ACCEL = 0.02             # below this: turn 0 instead of kicking
 STOP_NO_ACCEL = 0.01
 # Body_KickOneStep
 ONE_STEP_POWER_TOLERANCE = 0.01   # power above max_power + 0.01: "unexpected reach"
-# world_model.cpp check_player_kickable for opponents
-KICKABLE_OPP_BALL_ERROR_RATE = 0.02
-KICKABLE_OPP_ERROR_MAX = 0.25
 
 _HOLD_MAX_X = P.PITCH_HALF_LENGTH - HOLD_PITCH_BUFFER
 _HOLD_MAX_Y = P.PITCH_HALF_WIDTH - HOLD_PITCH_BUFFER
@@ -125,29 +122,6 @@ def _kick_noise_rates(f, k):
     pos_rate = 0.5 + 0.25 * (dir_diff_rate + dist_rate)
     speed_rate = 0.5 + 0.5 * (math.sqrt(b.vx * b.vx + b.vy * b.vy) / (P.BALL_SPEED_MAX * P.BALL_DECAY))
     return my_noise, pos_rate + speed_rate
-
-
-@njit(cache=True)
-def exist_kickable_opponent(f, k):
-    """WorldModel::existKickableOpponent (world_model.cpp check_player_kickable) under fullstate.
-
-    Only the opponent nearest the ball is tested: kickable if its distance to the ball
-    is below kickable_area + min(0.25, my ball distance * 0.02) + min(0.25, its distance
-    from me * 0.02).
-    """
-    n = f.pl.shape[0]
-    opp = np.empty(n, np.int64)
-    n_opp = sorted_from(f, k, f.ball.x, f.ball.y, True, opp)
-    if n_opp == 0:
-        return False
-    p = f.pl[k]
-    o = f.pl[opp[0]]
-    b = f.ball
-    ball_error = min(KICKABLE_OPP_ERROR_MAX, math.sqrt((b.x - p.x) ** 2 + (b.y - p.y) ** 2)
-                     * KICKABLE_OPP_BALL_ERROR_RATE)
-    buf = -(ball_error + min(KICKABLE_OPP_ERROR_MAX, math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
-                             * KICKABLE_OPP_BALL_ERROR_RATE))
-    return math.sqrt((o.x - b.x) ** 2 + (o.y - b.y) ** 2) < P.KICKABLE_AREA - buf
 
 
 # --------------------------------------------------------------------------- Body_StopBall
@@ -227,7 +201,7 @@ def _evaluate_keep_point(f, k, opp, n_opp, kx, ky):
     """Body_HoldBall2008::evaluateKeepPoint: 100 minus penalties for opponents that could take a ball at (kx, ky).
 
     Opponents nearest the ball first, up to 4.05 m from it (tackle_dist +
-    player_speed_max + 1): next position within half / all / +0.1 of its control area
+    player_speed_max + 1), tackling ones left out: next position within half / all / +0.1 of its control area
     (-100 / -50 / -50), within tackle_dist - 0.2 (-25); on its body line (-20 within 0.8
     of the control area, else -10); a likely tackle (> 0.7: -30); reachable after a dash
     forward (-20) or a tackle after one (-10). A keep point more than 1.6 kickable areas
@@ -242,6 +216,8 @@ def _evaluate_keep_point(f, k, opp, n_opp, kx, ky):
         o = f.pl[opp[i]]
         if math.sqrt((o.x - b.x) ** 2 + (o.y - b.y) ** 2) > HOLD_CONSIDER_DIST:
             break
+        if is_tackling(o):
+            continue
         onx = o.x + o.vx
         ony = o.y + o.vy
         if o.goalie and _in_their_penalty_area(onx, ony) and _in_their_penalty_area(kx, ky):

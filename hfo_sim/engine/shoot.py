@@ -42,8 +42,8 @@ Ported (shoot_generator.cpp unless noted):
 
 Fullstate simplifications (every object seen this cycle): posCount = bodyCount = 0, no ghosts,
 so the goalie's low-direction-accuracy skip in createShoot (needs 5 < posCount < 30) never fires;
-nobody is tackling (the engine has no tackle command), so no opponent is skipped or penalised
-for it. The game mode is PlayOn: ball_speed_max is the server's 3.0, and the set-play returns
+a tackling opponent (:func:`hfo_sim.engine.world.is_tackling`, the fullstate's tackle flag) is
+skipped by createShoot and is 5 steps slower in opponentCanReach. The game mode is PlayOn: ball_speed_max is the server's 3.0, and the set-play returns
 of generate never fire.
 Choice: generate's ``static s_update_time`` cache (a second call in the same cycle returns the
 first call's courses whatever its consider_shot_distance) is not modelled: each high-level
@@ -69,7 +69,7 @@ from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.player_type import cycles_to_reach_distance, player_inertia_point
 from hfo_sim.engine.strategy import wm_ball_velocity
-from hfo_sim.engine.world import is_kickable, opponent_goalie, self_kick_rate, sorted_from
+from hfo_sim.engine.world import is_kickable, is_tackling, opponent_goalie, self_kick_rate, sorted_from
 
 # --- course record columns --------------------------------------------------------------------
 C_TX = 0            # target point on the goal line
@@ -102,7 +102,8 @@ GOALIE_SEEN_DIST_NOISE = 0.02     # maybeGoalieCatch: seen-distance noise per me
 GOALIE_DASH_CONTROL_RATE = 0.9    # maybeGoalieCatch: dash distance -= control_area * 0.9 ...
 GOALIE_DASH_DIST_RATE = 0.999     # ... then * 0.999 (from the second cycle)
 OPP_DASH_CONTROL_RATE = 0.8       # opponentCanReach: dash distance -= control_area * 0.8
-OPP_PENALTY_STEP = -1             # opponentCanReach: penalty step (not tackling)
+OPP_PENALTY_STEP = -1             # opponentCanReach: penalty step ...
+OPP_TACKLING_PENALTY = 5          # ... and 5 more for a tackling opponent
 Y_DIST_THR2 = 8.0 ** 2            # evaluateCourses: y_rate only for targets farther than 8 m
 Y_RATE_FREE = 4.0                 # evaluateCourses: |y| below 4 m is free
 GOALIE_VARIANCE2_NEVER = 1.0      # evaluateCourses: goalie-angle variance (deg^2), never reach ...
@@ -194,7 +195,8 @@ def opponent_can_reach(f, k, o, fbx, fby, courses, i):
 
     Reached: the ball passes within the kickable area of o's inertia point, or o's turn +
     dash steps (dash distance less 0.8 kickable areas from the second cycle) are within the
-    cycle - 1; within cycle + 1 makes the course "opponent may reach".
+    cycle - 1 (cycle - 6 for a tackling opponent); within cycle + 1 makes the course
+    "opponent may reach".
     """
     op = f.pl[o]
     angle = courses[i, C_ANGLE]
@@ -226,6 +228,8 @@ def opponent_can_reach(f, k, o, fbx, fby, courses, i):
         n_step = n_dash if n_turn == 0 else n_turn + n_dash + 1
         bonus_step = bound(0, pos_count, 1)
         penalty_step = OPP_PENALTY_STEP
+        if is_tackling(op):
+            penalty_step -= OPP_TACKLING_PENALTY
         if n_step <= cycle + bonus_step + penalty_step:
             return True
         if n_step <= cycle + pos_count + 1:
@@ -245,7 +249,7 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
 
     Writes the course in row n of ``courses``; returns True when it is kept (the caller then
     counts it). A ball reaching the target in one step is always kept; otherwise every
-    opponent in front of the course (|move angle - its direction from the kicker| <= 90),
+    opponent not tackling in front of the course (|move angle - its direction from the kicker| <= 90),
     not behind x = 6 and within the penalty-area width, is checked: the goalie with
     :func:`maybe_goalie_catch`, field players with :func:`opponent_can_reach`.
     ``opp_slots[:n_opp]``: the opponents sorted by distance from the kicker (opponentsFromSelf).
@@ -273,6 +277,8 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
     for m in range(n_opp):
         o = opp_slots[m]
         op = f.pl[o]
+        if is_tackling(op):
+            continue
         if op.x < opponent_x_thr:
             continue
         if abs(op.y) > opponent_y_thr:

@@ -172,7 +172,7 @@ INTERCEPT = np.dtype([
 #: the intercept snapshot: time, ball (x, y, vx, vy), noise, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled
 INTERCEPT_SNAP_HEAD = 6
-INTERCEPT_SNAP_SLOT = 10
+INTERCEPT_SNAP_SLOT = 11
 
 #: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records;
 #: ``ic`` (n_slots,) INTERCEPT records, ``ic_info`` (n_slots, INTERCEPT_INFO_MAX) INTERCEPT_INFO

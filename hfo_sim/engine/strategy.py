@@ -41,8 +41,7 @@ Units: metres, cycles, dash power units; positions in the acting player's own fr
 Ported:
 - HFO src/strategy.cpp: Strategy::updateSituation, getFormation (PlayOn branch),
   updatePosition, getPosition/roleNumber, get_normal_dash_power
-- librcsc rcsc/player/world_model.cpp: check_player_kickable (existKickableTeammate,
-  existKickableOpponent), updateOurDefenseLine, updateTheirDefenseLine, updateOffsideLine
+- librcsc rcsc/player/world_model.cpp: updateOurDefenseLine, updateTheirDefenseLine, updateOffsideLine
   (PlayOn), the opponent control effect of updateJustBeforeDecision
   (BallObject::setOpponentControlEffect)
 - librcsc rcsc/player/ball_object.cpp: BallObject::inertiaPoint
@@ -50,15 +49,14 @@ Ported:
 
 from __future__ import annotations
 
-import math
-
 from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.formation import (FORMATION_DEFENSE, FORMATION_NORMAL, FORMATION_OFFENSE,
                                       formation_position)
 from hfo_sim.engine.geom import bound, inertia_n_step_point
-from hfo_sim.engine.world import ball_dist_from, is_kickable, is_opponent, is_teammate, opponent_goalie
+from hfo_sim.engine.world import (ball_dist_from, exist_kickable_opponent, exist_kickable_teammate, is_kickable,
+                                 is_opponent, is_teammate, opponent_goalie)
 
 # --------------------------------------------------------------------------- constants of the source
 
@@ -101,64 +99,11 @@ SPEED_RATE_SLOW = 0.25
 NO_GOALIE_BALL_X = 20.0           # no opponent goalie and 20 < ball.x < their penalty line: first defender
 FULL_TEAM = 11                    # "size() >= 11": never in HFO
 
-# check_player_kickable for opponents: buffer min(0.25, dist * 0.02) for the ball and the player
-OPP_KICKABLE_ERROR_MAX = 0.25
-OPP_KICKABLE_ERROR_RATE = 0.02
-
 OUR_PENALTY_LINE_X = -P.PENALTY_AREA_X     # ServerParam::ourPenaltyAreaLineX() = -36
 THEIR_PENALTY_LINE_X = P.PENALTY_AREA_X    # theirPenaltyAreaLineX() = 36
 
 
 # --------------------------------------------------------------------------- world model
-
-@njit(cache=True)
-def nearest_to_ball(f, k, opponents):
-    """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none."""
-    best = -1
-    best_d2 = 0.0
-    for j in range(f.pl.shape[0]):
-        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)):
-            d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
-            if best < 0 or d2 < best_d2:
-                best = j
-                best_d2 = d2
-    return best
-
-
-@njit(cache=True)
-def exist_kickable_teammate(f, k):
-    """WorldModel::existKickableTeammate (check_player_kickable, world_model.cpp).
-
-    Only the teammate nearest the ball is tested (the source returns after the first
-    non-ghost, non-tackling player of teammatesFromBall): distance to the ball
-    < kickable_area (1.085 m, strict), no buffer. Under fullstate no player is a ghost or
-    out of date; tackling players would be skipped (the engine has no tackle).
-    """
-    j = nearest_to_ball(f, k, False)
-    if j < 0:
-        return False
-    d = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
-    return d < P.KICKABLE_AREA
-
-
-@njit(cache=True)
-def exist_kickable_opponent(f, k):
-    """WorldModel::existKickableOpponent (check_player_kickable): the opponent nearest the ball only.
-
-    Kickable if its distance to the ball < kickable_area + min(0.25, 0.02 * ball distance
-    from self) + min(0.25, 0.02 * its distance from self) (strict).
-    """
-    j = nearest_to_ball(f, k, True)
-    if j < 0:
-        return False
-    p = f.pl[k]
-    o = f.pl[j]
-    d = math.sqrt((o.x - f.ball.x) ** 2 + (o.y - f.ball.y) ** 2)
-    d_self = math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
-    buf = (min(OPP_KICKABLE_ERROR_MAX, ball_dist_from(f, k) * OPP_KICKABLE_ERROR_RATE)
-           + min(OPP_KICKABLE_ERROR_MAX, d_self * OPP_KICKABLE_ERROR_RATE))
-    return d < P.KICKABLE_AREA + buf
-
 
 @njit(cache=True)
 def wm_ball_velocity(f, k):

@@ -71,9 +71,9 @@ from hfo_sim.engine.shoot import C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_
 from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN,
                                   NA_OFF_INTERCEPT, NA_POINT, NA_RECEIVER, NA_SCAN, NA_TURN_TO_BALL, NARROW,
                                   NORMAL, SIDE_OFFENSE, VA_NONE, VA_NORMAL, VA_SYNCH, VA_TACTICAL, VA_WIDE, WIDE)
-from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, nearest_to_ball,
-                                     wm_ball_inertia_point, wm_ball_velocity)
-from hfo_sim.engine.world import ball_dist_from, opponent_goalie, self_kick_rate
+from hfo_sim.engine.strategy import wm_ball_inertia_point, wm_ball_velocity
+from hfo_sim.engine.world import (ball_dist_from, exist_kickable_opponent, exist_kickable_teammate, nearest_to_ball,
+                                  opponent_goalie, self_kick_rate)
 
 DIR_STEP = 360.0 / DIR_DIVS   # 5 deg
 DIR_COUNT_MAX = 10            # WorldModel::update: min(10, count + 1)

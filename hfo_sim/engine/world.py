@@ -28,6 +28,11 @@ _CATCH_DIAGONAL = math.atan2(0.5 * P.CATCH_AREA_WIDTH, P.CATCH_AREA_LENGTH) * RA
 
 # --------------------------------------------------------------------------- queries
 
+# check_player_kickable for opponents: buffer min(0.25, dist * 0.02) for the ball and the player
+OPP_KICKABLE_ERROR_MAX = 0.25
+OPP_KICKABLE_ERROR_RATE = 0.02
+
+
 @njit(cache=True)
 def ball_dist_from(f, k):
     """Distance (m) from player k to the ball, centre to centre (WorldModel ball().distFromSelf())."""
@@ -82,6 +87,97 @@ def opponent_goalie(f, k):
         if is_opponent(f, k, j) and f.pl[j].goalie:
             return j
     return -1
+
+
+@njit(cache=True)
+def is_tackling(p):
+    """PlayerObject::isTackling of a player other than the viewer, under fullstate.
+
+    rcssserver's fullstate (protocol 13 and later, HFO's agents speak 14: librcsc
+    PlayerConfig ``version``) marks a player ``t`` while its tackle freeze lasts
+    (``SerializerPlayerStdv13::serializeFSPlayerState``: ``Player::isTackling``,
+    tackle_cycles > 0). librcsc's PlayerObject::updateByFullstate starts tackleCount at
+    0 on the first such cycle, PlayerObject::update adds one per cycle, and isTackling is
+    tackleCount <= tackle_cycles - 2 = 8: the fullstates after a tackle show the freeze
+    9, 8, ..., 1, so the flag holds exactly while ``tackle_cycles`` > 0 here (the engine
+    counts the freeze down at the end of the cycle, as the server does before the next
+    fullstate).
+    """
+    return p.tackle_cycles > 0
+
+
+@njit(cache=True)
+def tackle_penalty(p):
+    """max(0, tackle_cycles - tackleCount - 2) of librcsc PlayerIntercept (0 unless tackling).
+
+    tackleCount = 9 - the freeze left (see :func:`is_tackling`), so the penalty is the
+    freeze left less one: 8 in the first cycle after the tackle, 0 in the last.
+    """
+    if p.tackle_cycles > 0:
+        return max(0, p.tackle_cycles - 1)
+    return 0
+
+
+@njit(cache=True)
+def nearest_to_ball(f, k, opponents):
+    """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none."""
+    best = -1
+    best_d2 = 0.0
+    for j in range(f.pl.shape[0]):
+        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)):
+            d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
+            if best < 0 or d2 < best_d2:
+                best = j
+                best_d2 = d2
+    return best
+
+
+@njit(cache=True)
+def _nearest_untackling_to_ball(f, k, opponents):
+    """check_player_kickable's candidate: the nearest to the ball of k's teammates or opponents not tackling."""
+    best = -1
+    best_d2 = 0.0
+    for j in range(f.pl.shape[0]):
+        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)) and not is_tackling(f.pl[j]):
+            d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
+            if best < 0 or d2 < best_d2:
+                best = j
+                best_d2 = d2
+    return best
+
+
+@njit(cache=True)
+def exist_kickable_teammate(f, k):
+    """WorldModel::existKickableTeammate (librcsc world_model.cpp check_player_kickable).
+
+    The source walks teammatesFromBall, skips ghosts, tackling players (:func:`is_tackling`)
+    and players not seen lately (never under fullstate), and answers for the first one
+    left: distance to the ball < kickable_area (1.085 m, strict), no buffer.
+    """
+    j = _nearest_untackling_to_ball(f, k, False)
+    if j < 0:
+        return False
+    d = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
+    return d < P.KICKABLE_AREA
+
+
+@njit(cache=True)
+def exist_kickable_opponent(f, k):
+    """WorldModel::existKickableOpponent (check_player_kickable): the first non-tackling opponent from the ball.
+
+    Kickable if its distance to the ball < kickable_area + min(0.25, 0.02 * ball distance
+    from self) + min(0.25, 0.02 * its distance from self) (strict).
+    """
+    j = _nearest_untackling_to_ball(f, k, True)
+    if j < 0:
+        return False
+    p = f.pl[k]
+    o = f.pl[j]
+    d = math.sqrt((o.x - f.ball.x) ** 2 + (o.y - f.ball.y) ** 2)
+    d_self = math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
+    buf = (min(OPP_KICKABLE_ERROR_MAX, ball_dist_from(f, k) * OPP_KICKABLE_ERROR_RATE)
+           + min(OPP_KICKABLE_ERROR_MAX, d_self * OPP_KICKABLE_ERROR_RATE))
+    return d < P.KICKABLE_AREA + buf
 
 
 @njit(cache=True)

@@ -9,6 +9,7 @@ import pytest
 import hfo_sim.engine.formation as F
 from hfo_sim.engine import params as P
 from hfo_sim.engine import strategy as S
+from hfo_sim.engine import world
 from hfo_sim.engine.state import Batch
 
 REF = np.load(os.path.join(os.path.dirname(__file__), "data", "formation_librcsc_reference.npz"))
@@ -235,7 +236,7 @@ def test_ball_point_is_the_inertia_point_at_the_first_reach_cycle():
     assert abs(bx - (10.0 + 1.5 * k)) < 1e-12 and abs(by - (5.0 - 0.5 * k)) < 1e-12
     # an opponent within its kickable area (and k out of reach): the agent believes the ball stopped
     B.players[0, 4]["x"], B.players[0, 4]["y"] = 10.0 + 1.2, 5.0
-    assert S.exist_kickable_opponent(f, 0)
+    assert world.exist_kickable_opponent(f, 0)
     assert S.wm_ball_velocity(f, 0) == (0.0, 0.0)
     assert S.strategy_ball_point(f, 0, 4, 7, 9) == (10.0, 5.0)
     # ... unless k can kick it too
@@ -249,18 +250,18 @@ def test_kickable_flags():
     ball["x"], ball["y"] = 0.0, 0.0
     pl = B.players[0]
     pl[1]["x"], pl[1]["y"] = P.KICKABLE_AREA - 1e-6, 0.0        # teammate of slot 0
-    assert S.exist_kickable_teammate(f, 0)
-    assert not S.exist_kickable_teammate(f, 1)                  # itself does not count
+    assert world.exist_kickable_teammate(f, 0)
+    assert not world.exist_kickable_teammate(f, 1)                  # itself does not count
     pl[1]["x"] = P.KICKABLE_AREA + 1e-6
-    assert not S.exist_kickable_teammate(f, 0)
+    assert not world.exist_kickable_teammate(f, 0)
     # opponent: kickable_area + min(0.25, 0.02 * ball dist from self) + min(0.25, 0.02 * its dist from self)
     pl[0]["x"], pl[0]["y"] = -5.0, 0.0
     buf = 0.02 * 5.0 + 0.02 * math.hypot(-5.0, 1.15)
     pl[4]["x"], pl[4]["y"] = 0.0, 1.15
     assert P.KICKABLE_AREA < 1.15 < P.KICKABLE_AREA + buf
-    assert S.exist_kickable_opponent(f, 0)
+    assert world.exist_kickable_opponent(f, 0)
     pl[0]["x"] = -1.0     # closer self: smaller buffer
-    assert not S.exist_kickable_opponent(f, 0)
+    assert not world.exist_kickable_opponent(f, 0)
 
 
 def test_their_defense_line_by_hand():

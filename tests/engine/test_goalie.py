@@ -10,7 +10,7 @@ import math
 
 import pytest
 
-from hfo_sim.engine import frame, goalie, intercept, rng, server, strategy
+from hfo_sim.engine import frame, goalie, intercept, rng, server, strategy, world
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import normalize_angle
 from hfo_sim.engine.player_type import effective_turn
@@ -397,7 +397,7 @@ def test_tackles_an_attacker_dribbling_past_it_then_is_frozen():
     s.ball(-43.7, 0.0)                     # 1.3 m ahead: too far to catch, tackle probability 0.925
     s.put(0, -43.2, 0.0, body=180.0)       # the attacker has it
     m = s.view()
-    assert strategy.exist_kickable_opponent(m, g)
+    assert world.exist_kickable_opponent(m, g)
     angle, vx, vy, score = goalie.tackle_best_result(m, g, 0)
     p = s.act()
     assert p["cmd"] == CMD_TACKLE
@@ -482,7 +482,7 @@ def test_decides_with_a_standing_ball_while_an_attacker_controls_it():
     s.ball(-43.5, 0.0, -2.0, 0.0)
     s.put(0, -42.8, 0.0)                                 # 0.7 m from the ball: it has it
     m = s.view()
-    assert strategy.exist_kickable_opponent(m, g)
+    assert world.exist_kickable_opponent(m, g)
     assert strategy.wm_ball_velocity(m, g) == (0.0, 0.0)
     assert not goalie.is_ball_chase_situation(m, g, 3, 0, False, True)
     s.put(0, -20.0, 25.0)                                # nobody on it: the rolling ball is a danger

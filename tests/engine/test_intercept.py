@@ -173,14 +173,14 @@ def test_kickable_teammate_and_opponent_give_reach_zero():
     # an opponent 1.2 m from the ball (> 1.085) counts as kickable for a viewer 5 m away:
     # 1.085 + min(0.25, 0.02 * 5) + min(0.25, 0.02 * 6.2) = 1.309
     b, f = scene(1, 1, [(-5.0, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
-    assert S.exist_kickable_opponent(f, 0)
+    assert world.exist_kickable_opponent(f, 0)
     assert I.opponent_reach_cycle(f, 0) == 0 and I.fastest_opponent(f, 0) == 1
     # and the viewer's world model then holds the ball still (setOpponentControlEffect)
     assert S.wm_ball_velocity(f, 0) == (0.0, 0.0)
     assert (b.intercept[0, 0]["ball_vx"], b.intercept[0, 0]["ball_vy"]) == (0.0, 0.0)
     # but not for a viewer 1.1 m from the ball: 1.085 + 0.022 + 0.046 = 1.153 < 1.2
     b, f = scene(1, 1, [(-1.1, 0.0, 0.0), (1.2, 0.0, 180.0)], (0.0, 0.0), (1.0, 0.0))
-    assert not S.exist_kickable_opponent(f, 0)
+    assert not world.exist_kickable_opponent(f, 0)
     assert S.wm_ball_velocity(f, 0) == (1.0, 0.0)
     assert I.opponent_reach_cycle(f, 0) > 0
 
@@ -396,7 +396,7 @@ def test_matches_librcsc_on_reference_scenes():
                 assert (r["mode"], r["turn"], r["dash"]) == tuple(e[:3])
                 mine = [r["power"], r["angle"], r["self_x"], r["self_y"], r["ball_dist"], r["stamina"]]
                 assert mine == pytest.approx(e[3:], rel=1e-9, abs=1e-9)
-            assert [S.exist_kickable_teammate(f, k), S.exist_kickable_opponent(f, k)] == [bool(v) for v in
+            assert [world.exist_kickable_teammate(f, k), world.exist_kickable_opponent(f, k)] == [bool(v) for v in
                                                                                            ref["exist_kickable"]]
         else:
             save, valid, fx, fy = task[1:]

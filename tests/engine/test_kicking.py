@@ -456,7 +456,7 @@ def test_clear_ball_sends_the_ball_away_from_our_goal(body, opps):
 
 def test_clear_ball_with_a_kickable_opponent_kicks_once_toward_plus_x():
     b, f = scene(-45.0, 3.0, 90.0, -44.4, 3.0, opps=((-44.0, 4.0, 180.0),))
-    assert kk.exist_kickable_opponent(f, 0)
+    assert world.exist_kickable_opponent(f, 0)
     assert kk.clear_ball(f, 0)
     server.server_cycle(f)
     assert angle_diff(ball_dir(b), 0.0) < 1e-3
@@ -477,7 +477,7 @@ def test_exist_kickable_opponent_threshold():
     # me at (0, 0), ball at (0.5, 0): ball error 0.01; opponent on the x axis at x: its error 0.02 x
     for x, expect in ((0.5 + 1.085 + 0.01 + 0.02 * 1.62 - 1e-3, True), (0.5 + 1.085 + 0.01 + 0.02 * 1.63 + 1e-3, False)):
         b, f = scene(0.0, 10.0, 0.0, 0.5, 10.0, opps=((x, 10.0, 0.0),))
-        assert kk.exist_kickable_opponent(f, 0) == expect
+        assert world.exist_kickable_opponent(f, 0) == expect
 
 
 def test_noise_margins_follow_the_servers_noise():
