@@ -2,7 +2,8 @@
 
 Layers, each importing only those above it:
 
-- :mod:`~hfo_sim.engine.params` (the server's parameters), :mod:`~hfo_sim.engine.state`
+- :mod:`~hfo_sim.engine.jit` (how a kernel is compiled: with or without numba's reference
+  counting), :mod:`~hfo_sim.engine.params` (the server's parameters), :mod:`~hfo_sim.engine.state`
   (the record arrays of a batch of fields), :mod:`~hfo_sim.engine.rng` (each field's
   random stream), :mod:`~hfo_sim.engine.geom` (angles, geometric series);
 - the server: :mod:`~hfo_sim.engine.server` (commands, motion, collisions, stamina),

@@ -26,11 +26,11 @@ Units: metres, cycles, degrees, dash power 0..100.
 
 from __future__ import annotations
 
-from numba import njit
 
 from hfo_sim.engine.goalie import basic_tackle
 from hfo_sim.engine.intercept import (NO_FACE, body_intercept, opponent_reach_cycle, self_reach_cycle,
                                       teammate_reach_cycle)
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
 from hfo_sim.engine.state import NA_BALL_OR_SCAN, NA_OFF_INTERCEPT, NA_TURN_TO_BALL
 from hfo_sim.engine.strategy import (exist_kickable_opponent, exist_kickable_teammate, get_normal_dash_power,
@@ -45,7 +45,7 @@ DIST_THR_MIN = 1.0
 TURN_TO_BALL_DIST = 18.0   # Neck_TurnToBall with a kickable opponent and the ball within 18 m
 
 
-@njit(cache=True)
+@kernel
 def bhv_basic_move(f, k):
     """Bhv_BasicMove::execute (HFO src/bhv_basic_move.cpp) for attacker k; returns what execute() returns."""
     self_min = self_reach_cycle(f, k)

@@ -68,7 +68,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.dribble_generator import (D_DASH, D_DASH_POWER, D_KICK, D_SPEED, D_TURN, D_TX, D_TY,
@@ -76,6 +75,7 @@ from hfo_sim.engine.dribble_generator import (D_DASH, D_DASH_POWER, D_KICK, D_SP
 from hfo_sim.engine.field_analyzer import predict_player_turn_cycle
 from hfo_sim.engine.geom import RAD2DEG, angle_diff, atan2_deg, polar
 from hfo_sim.engine.intercept import exist_kickable_opponent, opponent_reach_cycle
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import clear_ball, hold_ball
 from hfo_sim.engine.movement import turn_to_point
@@ -140,7 +140,7 @@ KICK_POWER_OVER_EPS = 1.0e-5      # only logged in the source
 
 # --------------------------------------------------------------------------- world-model helpers
 
-@njit(cache=True)
+@kernel
 def do_kick(f, k, power, rel_dir):
     """PlayerAgent::doKick: register the kick only when the ball is kickable (returns whether it did)."""
     if not is_kickable(f, k):
@@ -149,7 +149,7 @@ def do_kick(f, k, power, rel_dir):
     return True
 
 
-@njit(cache=True)
+@kernel
 def wm_ball_velocity(f, k):
     """The ball velocity in k's world model: zero when an opponent can kick the ball and k cannot.
 
@@ -166,7 +166,7 @@ def wm_ball_velocity(f, k):
 
 # --------------------------------------------------------------------------- FieldAnalyzer
 
-@njit(cache=True)
+@alloc_kernel
 def can_shoot_from(f, k, is_self, x, y):
     """FieldAnalyzer::can_shoot_from: whether some shoot angle from (x, y) has no opponent within the threshold.
 
@@ -226,7 +226,7 @@ def can_shoot_from(f, k, is_self, x, y):
     return max_angle_diff >= thr
 
 
-@njit(cache=True)
+@kernel
 def predict_player_reach_cycle(f, j, tx, ty, dist_thr, penalty_distance, body_count_thr, default_n_turn,
                                wait_cycle, use_back_dash):
     """FieldAnalyzer::predict_player_reach_cycle: cycles player j needs to bring (tx, ty) within dist_thr.
@@ -269,7 +269,7 @@ def predict_player_reach_cycle(f, j, tx, ty, dist_thr, penalty_distance, body_co
 
 # --------------------------------------------------------------------------- evaluator and search
 
-@njit(cache=True)
+@alloc_kernel
 def current_ball_holder(f, k):
     """PredictState(wm)'s ball holder: the teammate nearest to the ball if strictly nearer than the agent, else the agent."""
     slots = np.empty(f.pl.shape[0], dtype=np.int64)
@@ -283,7 +283,7 @@ def current_ball_holder(f, k):
     return k
 
 
-@njit(cache=True)
+@kernel
 def evaluate_state(f, k, ball_x, ball_y, holder, holder_x, holder_y):
     """SampleFieldEvaluator's evaluate_state for a state with the ball at (ball_x, ball_y) held by slot ``holder`` at (holder_x, holder_y)."""
     if ball_x > P.PITCH_HALF_LENGTH - EVAL_GOAL_X_MARGIN and abs(ball_y) < P.GOAL_HALF_WIDTH + EVAL_THEIR_GOAL_Y_MARGIN:
@@ -301,7 +301,7 @@ def evaluate_state(f, k, ball_x, ball_y, holder, holder_x, holder_y):
     return point
 
 
-@njit(cache=True)
+@kernel
 def action_chain_graph_calculate(f, k, courses, n):
     """ActionChainGraph::calculateResult (best-first search, chains of at most one dribble).
 
@@ -324,7 +324,7 @@ def action_chain_graph_calculate(f, k, courses, n):
     return best
 
 
-@njit(cache=True)
+@kernel
 def action_chain_holder_update(f, k, courses, has_queued, q_x, q_y, q_speed, q_turn, q_dash):
     """ActionChainHolder::update with the DRIBBLE generator: generate the candidates and search. Returns (n, best)."""
     n = short_dribble_courses(f, k, courses, has_queued, q_x, q_y, q_speed, q_turn, q_dash)
@@ -333,7 +333,7 @@ def action_chain_holder_update(f, k, courses, has_queued, q_x, q_y, q_speed, q_t
 
 # --------------------------------------------------------------------------- Bhv_NormalDribble
 
-@njit(cache=True)
+@kernel
 def set_intention_normal_dribble(f, k, tx, ty, n_turn, n_dash):
     """PlayerAgent::setIntention(new IntentionNormalDribble(target, n_turn, n_dash, wm.time()))."""
     p = f.pl[k]
@@ -346,7 +346,7 @@ def set_intention_normal_dribble(f, k, tx, ty, n_turn, n_dash):
     p.int_f[1] = ty
 
 
-@njit(cache=True)
+@kernel
 def bhv_normal_dribble(f, k, courses, i):
     """Bhv_NormalDribble(action).execute for the candidate in row i of ``courses``.
 
@@ -399,7 +399,7 @@ def bhv_normal_dribble(f, k, courses, i):
 
 # --------------------------------------------------------------------------- doTurnToForward
 
-@njit(cache=True)
+@alloc_kernel
 def get_keep_ball_vel(f, k):
     """Bhv_ChainAction::getKeepBallVel: the ball velocity keeping the ball 0.735 m from the self two cycles ahead.
 
@@ -478,7 +478,7 @@ def get_keep_ball_vel(f, k):
     return valid, best_vx, best_vy
 
 
-@njit(cache=True)
+@alloc_kernel
 def do_turn_to_forward(f, k):
     """Bhv_ChainAction::doTurnToForward: face forward when the body points 110 deg or more away from (42, 0).
 
@@ -531,7 +531,7 @@ def do_turn_to_forward(f, k):
     return True
 
 
-@njit(cache=True)
+@kernel
 def intention_turn_to_finished(f, k):
     """IntentionTurnTo::finished: counts a step (finished from the second); also when the ball is lost or may be lost."""
     p = f.pl[k]
@@ -551,7 +551,7 @@ def intention_turn_to_finished(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def intention_turn_to_execute(f, k):
     """IntentionTurnTo::execute: Body_TurnToPoint(face point)."""
     p = f.pl[k]
@@ -562,7 +562,7 @@ def intention_turn_to_execute(f, k):
 
 # --------------------------------------------------------------------------- Bhv_ChainAction
 
-@njit(cache=True)
+@kernel
 def bhv_chain_action(f, k, courses, best):
     """Bhv_ChainAction(graph).execute: doTurnToForward, else the first action of the chain.
 

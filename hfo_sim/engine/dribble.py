@@ -62,7 +62,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.chain_action import (INT_NONE, INT_NORMAL_DRIBBLE, INT_TURN_TO, action_chain_holder_update,
@@ -70,6 +69,7 @@ from hfo_sim.engine.chain_action import (INT_NONE, INT_NORMAL_DRIBBLE, INT_TURN_
 from hfo_sim.engine.dribble_generator import D_TX, D_TY, new_dribble_buffer
 from hfo_sim.engine.geom import angle_diff, atan2_deg, polar, rotate
 from hfo_sim.engine.intercept import exist_kickable_opponent, exist_kickable_teammate
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import kick_one_step, smart_kick
 from hfo_sim.engine.player_type import player_inertia_point, safety_dash_power
@@ -107,7 +107,7 @@ SHOOT_MAX_STEP = 3
 
 # --------------------------------------------------------------------------- IntentionNormalDribble
 
-@njit(cache=True)
+@kernel
 def intention_normal_dribble_finished(f, k):
     """IntentionNormalDribble::finished: no steps left, not executed last cycle, another player kickable,
     target reached (ball and self within 1 m), or the ball leaving the pitch next cycle.
@@ -134,7 +134,7 @@ def intention_normal_dribble_finished(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def intention_normal_dribble_clear(f, k):
     """IntentionNormalDribble::clear: no turns or dashes left."""
     p = f.pl[k]
@@ -142,7 +142,7 @@ def intention_normal_dribble_clear(f, k):
     p.int_i[1] = 0
 
 
-@njit(cache=True)
+@alloc_kernel
 def intention_normal_dribble_check_opponent(f, k):
     """IntentionNormalDribble::checkOpponent: True (and the queue cleared) when an opponent threatens the ball.
 
@@ -187,7 +187,7 @@ def intention_normal_dribble_check_opponent(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def intention_normal_dribble_do_turn(f, k):
     """IntentionNormalDribble::doTurn: turn toward the target seen from the coasting end of the queue.
 
@@ -210,7 +210,7 @@ def intention_normal_dribble_do_turn(f, k):
     return True
 
 
-@njit(cache=True)
+@kernel
 def intention_normal_dribble_do_dash(f, k):
     """IntentionNormalDribble::doDash: a safety-limited full dash ahead, unless the ball would be lost.
 
@@ -250,7 +250,7 @@ def intention_normal_dribble_do_dash(f, k):
     return True
 
 
-@njit(cache=True)
+@kernel
 def intention_normal_dribble_execute(f, k, courses, graph):
     """IntentionNormalDribble::execute: the next queued turn or dash, after two checks.
 
@@ -295,7 +295,7 @@ def intention_normal_dribble_execute(f, k, courses, graph):
     return True
 
 
-@njit(cache=True)
+@kernel
 def do_intention(f, k, courses, graph):
     """PlayerAgent::doIntention: drop a finished intention, else execute it (returns its result).
 
@@ -319,7 +319,7 @@ def do_intention(f, k, courses, graph):
 
 # --------------------------------------------------------------------------- doPreprocess
 
-@njit(cache=True)
+@alloc_kernel
 def bhv_strict_check_shoot(f, k):
     """Bhv_StrictCheckShoot::execute: kick the best shoot course (ShootGenerator, consider_shot_distance = true).
 
@@ -346,7 +346,7 @@ def bhv_strict_check_shoot(f, k):
     return smart_kick(f, k, tx, ty, speed, speed * SHOOT_SPEED_THR_RATE, SHOOT_MAX_STEP)
 
 
-@njit(cache=True)
+@kernel
 def do_shoot(f, k):
     """Agent::doShoot: with the ball kickable, Bhv_StrictCheckShoot; on success the intention is reset."""
     if is_kickable(f, k) and bhv_strict_check_shoot(f, k):
@@ -355,7 +355,7 @@ def do_shoot(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def do_force_kick(f, k):
     """Agent::doForceKick: kickable with a kickable opponent too: Body_KickOneStep toward the goal at ball_speed_max.
 
@@ -373,7 +373,7 @@ def do_force_kick(f, k):
     return True
 
 
-@njit(cache=True)
+@kernel
 def do_heard_pass_receive(f, k):
     """Agent::doHeardPassReceive: act on a pass message heard THIS cycle naming the self as receiver.
 
@@ -387,7 +387,7 @@ def do_heard_pass_receive(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def do_preprocess(f, k, courses, graph):
     """Agent::doPreprocess in PlayOn under fullstate: doShoot, doIntention, doForceKick, doHeardPassReceive, first success wins."""
     if do_shoot(f, k):
@@ -401,7 +401,7 @@ def do_preprocess(f, k, courses, graph):
     return False
 
 
-@njit(cache=True)
+@alloc_kernel
 def do_dribble(f, k):
     """Agent::doDribble: doPreprocess, then the dribble chain (search unless the intention already did it) and Bhv_ChainAction.
 

@@ -39,11 +39,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.field_analyzer import predict_player_turn_cycle
 from hfo_sim.engine.geom import atan2_deg, normalize_angle, polar, rotate
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, effective_turn, player_inertia_point,
                                         stamina_simulate_dash, stamina_simulate_wait)
 from hfo_sim.engine.world import is_kickable, self_kick_rate, sorted_from
@@ -92,7 +92,7 @@ _DASH_THR_STAMINA = P.RECOVER_DEC_THR * P.STAMINA_MAX                      # rec
 _SORT_THRESHOLD = 16              # libstdc++ _S_threshold
 
 
-@njit(cache=True)
+@alloc_kernel
 def new_dribble_buffer():
     """A course array large enough for one generation (all directions and dash counts + the queued one)."""
     return np.zeros((MAX_DRIBBLE_COURSES, N_DRIBBLE_FIELDS))
@@ -100,7 +100,7 @@ def new_dribble_buffer():
 
 # --------------------------------------------------------------------------- libstdc++ std::sort
 
-@njit(cache=True)
+@kernel
 def _heap_adjust(keys, order, first, hole, length, value):
     """libstdc++ std::__adjust_heap + __push_heap on order[first:first+length] (max-heap by keys)."""
     top = hole
@@ -123,7 +123,7 @@ def _heap_adjust(keys, order, first, hole, length, value):
     order[first + hole] = value
 
 
-@njit(cache=True)
+@kernel
 def _heap_sort(keys, order, first, last):
     """libstdc++ std::__partial_sort(first, last, last): make_heap then sort_heap (introsort's fallback)."""
     length = last - first
@@ -141,7 +141,7 @@ def _heap_sort(keys, order, first, last):
         _heap_adjust(keys, order, first, 0, last - first, value)
 
 
-@njit(cache=True)
+@kernel
 def _move_median_to_first(keys, order, result, a, b, c):
     """libstdc++ std::__move_median_to_first."""
     ka = keys[order[a]]
@@ -163,7 +163,7 @@ def _move_median_to_first(keys, order, result, a, b, c):
     order[result], order[s] = order[s], order[result]
 
 
-@njit(cache=True)
+@kernel
 def _unguarded_partition(keys, order, first, last, pivot):
     """libstdc++ std::__unguarded_partition around the element at ``pivot``."""
     kp = keys[order[pivot]]
@@ -179,7 +179,7 @@ def _unguarded_partition(keys, order, first, last, pivot):
         first += 1
 
 
-@njit(cache=True)
+@kernel
 def _unguarded_linear_insert(keys, order, last):
     """libstdc++ std::__unguarded_linear_insert."""
     value = order[last]
@@ -192,7 +192,7 @@ def _unguarded_linear_insert(keys, order, last):
     order[last] = value
 
 
-@njit(cache=True)
+@kernel
 def _insertion_sort(keys, order, first, last):
     """libstdc++ std::__insertion_sort."""
     if first == last:
@@ -207,7 +207,7 @@ def _insertion_sort(keys, order, first, last):
             _unguarded_linear_insert(keys, order, i)
 
 
-@njit(cache=True)
+@alloc_kernel
 def std_sort_indices(keys, order, n):
     """libstdc++ std::sort of order[0:n] by ``keys[order[i]] <`` (introsort, then the final insertion sort).
 
@@ -261,7 +261,7 @@ def std_sort_indices(keys, order, n):
 
 # --------------------------------------------------------------------------- the generator
 
-@njit(cache=True)
+@kernel
 def create_self_cache(f, k, dash_angle, n_turn, n_dash, cache_x, cache_y):
     """ShortDribbleGenerator::createSelfCache: the kicker's positions after the kick, the turns and each dash.
 
@@ -312,7 +312,7 @@ def create_self_cache(f, k, dash_angle, n_turn, n_dash, cache_x, cache_y):
     return n
 
 
-@njit(cache=True)
+@kernel
 def check_opponent(f, k, first_bx, first_by, trap_x, trap_y, dribble_step, opp_slots, n_opp):
     """ShortDribbleGenerator::checkOpponent: True when no opponent can reach the trap point within dribble_step.
 
@@ -359,7 +359,7 @@ def check_opponent(f, k, first_bx, first_by, trap_x, trap_y, dribble_step, opp_s
     return True
 
 
-@njit(cache=True)
+@alloc_kernel
 def simulate_kick_turns_dashes(f, k, dash_angle, n_turn, first_bx, first_by, first_bvx, first_bvy,
                                total_count, courses, n, opp_slots, n_opp):
     """ShortDribbleGenerator::simulateKickTurnsDashes: the candidates of one dash direction (4, 3, 2 dashes).
@@ -408,7 +408,7 @@ def simulate_kick_turns_dashes(f, k, dash_angle, n_turn, first_bx, first_by, fir
     return n, total_count
 
 
-@njit(cache=True)
+@alloc_kernel
 def short_dribble_courses(f, k, courses, has_queued, q_x, q_y, q_speed, q_turn, q_dash):
     """ShortDribbleGenerator::generate + courses(wm): fill ``courses``, return their number.
 

@@ -16,10 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import RAD2DEG, angle_diff, rotate
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.player_type import effective_turn
 
 # predict_player_turn_cycle: a back dash is assumed only for targets closer than this (m)
@@ -30,7 +29,7 @@ MIN_TURN_MARGIN = 15.0
 BACK_DASH_ALLOWED = P.MIN_DASH_POWER < -P.MAX_DASH_POWER + 1.0
 
 
-@njit(cache=True)
+@kernel
 def asin_deg(sine):
     """AngleDeg::asin_deg (librcsc rcsc/geom/angle_deg.h): asin in degrees, clamped to [-90, 90]."""
     if sine >= 1.0:
@@ -40,7 +39,7 @@ def asin_deg(sine):
     return math.asin(sine) * RAD2DEG
 
 
-@njit(cache=True)
+@kernel
 def estimate_min_reach_cycle(player_x, player_y, player_speed_max, target_x, target_y, target_move_angle):
     """FieldAnalyzer::estimate_min_reach_cycle (field_analyzer.h): a lower bound of the cycles a player needs.
 
@@ -54,7 +53,7 @@ def estimate_min_reach_cycle(player_x, player_y, player_speed_max, target_x, tar
     return max(1, int(math.floor(abs(ry) / player_speed_max)))
 
 
-@njit(cache=True)
+@kernel
 def predict_player_turn_cycle(player_body, player_speed, target_dist, target_angle, dist_thr, use_back_dash):
     """FieldAnalyzer::predict_player_turn_cycle (field_analyzer.cpp): full turns a player needs before dashing.
 

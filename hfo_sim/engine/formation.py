@@ -57,7 +57,8 @@ import os
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
+
+from hfo_sim.engine.jit import kernel
 
 DATA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "formations.npz")
 
@@ -727,7 +728,7 @@ SIDE_TYPE = np.array([[SIDE_CENTER if s == 0 else (SIDE_SIDE if s < 0 else SIDE_
 
 # --------------------------------------------------------------------------- kernels
 
-@njit(cache=True)
+@kernel
 def find_triangle_contains(fid, px, py):
     """DelaunayTriangulation::findTriangleContains: row of the first triangle (ascending id) holding (px, py), -1 if none.
 
@@ -767,7 +768,7 @@ def find_triangle_contains(fid, px, py):
     return -1
 
 
-@njit(cache=True)
+@kernel
 def find_nearest_vertex(fid, px, py):
     """DelaunayTriangulation::findNearestVertex: id of the vertex nearest (px, py) (first of equals), -1 if none."""
     best = -1
@@ -780,13 +781,13 @@ def find_nearest_vertex(fid, px, py):
     return best
 
 
-@njit(cache=True)
+@kernel
 def _dist(ax, ay, bx, by):
     """Vector2D::dist (sqrt of pow(dx, 2) + pow(dy, 2))."""
     return math.sqrt((ax - bx) * (ax - bx) + (ay - by) * (ay - by))
 
 
-@njit(cache=True)
+@kernel
 def formation_interpolate(fid, unum, px, py, t):
     """FormationDT::interpolate: the position of ``unum`` for focus (px, py) in triangle row t (-1: none).
 
@@ -843,7 +844,7 @@ def formation_interpolate(fid, unum, px, py, t):
     return r0x + (r12x - r0x) * w, r0y + (r12y - r0y) * w
 
 
-@njit(cache=True)
+@kernel
 def formation_position(fid, unum, bx, by):
     """FormationDT::getPosition(unum, focus_point): home position (x, y) of ``unum`` (1..11) for the ball at (bx, by).
 
@@ -856,13 +857,13 @@ def formation_position(fid, unum, bx, by):
     return formation_interpolate(fid, unum, bx, by, t)
 
 
-@njit(cache=True)
+@kernel
 def formation_is_side_type(fid, unum):
     """Formation::isSideType(unum): the player has a mirrored partner (symmetry number < 0)."""
     return SIDE_TYPE[fid, unum - 1] == SIDE_SIDE
 
 
-@njit(cache=True)
+@kernel
 def formation_is_symmetry_type(fid, unum):
     """Formation::isSymmetryType(unum): the player mirrors another one (symmetry number > 0)."""
     return SIDE_TYPE[fid, unum - 1] == SIDE_SYMMETRY

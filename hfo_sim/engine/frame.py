@@ -10,12 +10,12 @@ turn, kick and catch directions are relative to the player's own body.
 
 from __future__ import annotations
 
-from numba import njit
 
 from hfo_sim.engine.geom import normalize_angle
+from hfo_sim.engine.jit import alloc_kernel, kernel
 
 
-@njit(cache=True)
+@kernel
 def _mirror_player(src, dst):
     dst.x = -src.x
     dst.y = -src.y
@@ -26,7 +26,7 @@ def _mirror_player(src, dst):
     dst.body = normalize_angle(src.body + 180.0)
 
 
-@njit(cache=True)
+@alloc_kernel
 def mirror_into(f, m):
     """Copy field ``f`` into ``m`` (same shapes) turned by 180 degrees: the defense's frame."""
     m.pl[:] = f.pl[:]
@@ -43,7 +43,7 @@ def mirror_into(f, m):
     m.game.noise = f.game.noise
 
 
-@njit(cache=True)
+@kernel
 def copy_back(m, f, k):
     """Slot k's command and everything it keeps between cycles, from the mirrored ``m`` back into ``f``.
 

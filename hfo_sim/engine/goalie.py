@@ -73,12 +73,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine import field_analyzer, intercept, kicking, movement
 from hfo_sim.engine.geom import (DEG2RAD, angle_diff, atan2_deg, calc_length_geom_series,
                                  inertia_final_point, inertia_n_step_point, normalize_angle, polar, rotate)
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, player_inertia_final_point,
                                         player_inertia_point, safety_dash_power)
 from hfo_sim.engine.rng import drand
@@ -143,7 +142,7 @@ _NECK_BODY_ANGLE_BUF = 5.0
 
 # --------------------------------------------------------------------------- librcsc geometry
 
-@njit(cache=True)
+@kernel
 def _line_from_points(x1, y1, x2, y2):
     """Line2D(p1, p2): the coefficients (a, b, c) of a x + b y + c = 0."""
     a = -(y2 - y1)
@@ -151,7 +150,7 @@ def _line_from_points(x1, y1, x2, y2):
     return a, b, -a * x1 - b * y1
 
 
-@njit(cache=True)
+@kernel
 def _line_from_dir(x, y, deg):
     """Line2D(origin, direction)."""
     a = -math.sin(deg * DEG2RAD)
@@ -159,7 +158,7 @@ def _line_from_dir(x, y, deg):
     return a, b, -a * x - b * y
 
 
-@njit(cache=True)
+@kernel
 def _line_intersection(a1, b1, c1, a2, b2, c2):
     """Line2D::intersection: (valid, x, y); parallel lines give no point."""
     tmp = a1 * b2 - b1 * a2
@@ -168,13 +167,13 @@ def _line_intersection(a1, b1, c1, a2, b2, c2):
     return True, (b1 * c2 - b2 * c1) / tmp, (a2 * c1 - a1 * c2) / tmp
 
 
-@njit(cache=True)
+@kernel
 def _line_dist(a, b, c, x, y):
     """Line2D::dist: distance from (x, y) to the line."""
     return abs((a * x + b * y + c) / math.sqrt(a * a + b * b))
 
 
-@njit(cache=True)
+@kernel
 def _line_get_y(a, b, c, x):
     """Line2D::getY: the line's y at x (ERROR_VALUE for a vertical line)."""
     if abs(b) < _LINE_EPS:
@@ -182,13 +181,13 @@ def _line_get_y(a, b, c, x):
     return -(a * x + c) / b
 
 
-@njit(cache=True)
+@kernel
 def _ray_in_right_dir(ox, oy, direction, px, py, thr):
     """Ray2D::inRightDir: the point lies ahead of the ray within ``thr`` degrees."""
     return angle_diff(atan2_deg(py - oy, px - ox), direction) < thr
 
 
-@njit(cache=True)
+@kernel
 def _ray_line_intersection(ox, oy, direction, a, b, c):
     """Ray2D::intersection(Line2D): (valid, x, y), the point must be ahead within 10 degrees."""
     ra, rb, rc = _line_from_dir(ox, oy, direction)
@@ -198,14 +197,14 @@ def _ray_line_intersection(ox, oy, direction, a, b, c):
     return True, x, y
 
 
-@njit(cache=True)
+@kernel
 def _segment_contains(ox, oy, tx, ty, px, py):
     """Segment2D::contains: the point lies in the segment's bounding box (with CALC_ERROR)."""
     return ((px - ox) * (px - tx) <= _SEGMENT_CALC_ERROR
             and (py - oy) * (py - ty) <= _SEGMENT_CALC_ERROR)
 
 
-@njit(cache=True)
+@kernel
 def _segment_line_intersection(ox, oy, tx, ty, a, b, c):
     """Segment2D::intersection(Line2D): (valid, x, y)."""
     sa, sb, sc = _line_from_points(ox, oy, tx, ty)
@@ -215,7 +214,7 @@ def _segment_line_intersection(ox, oy, tx, ty, a, b, c):
     return True, x, y
 
 
-@njit(cache=True)
+@kernel
 def _pitch_line_intersection(a, b, c):
     """Rect2D::intersection(Line2D) for the pitch (Rect2D::from_center(0, 0, 105, 68)).
 
@@ -261,7 +260,7 @@ def _pitch_line_intersection(a, b, c):
     return n, x1, y1, x2, y2
 
 
-@njit(cache=True)
+@kernel
 def _pitch_segment_intersection(ox, oy, tx, ty):
     """Rect2D::intersection(Segment2D) for the pitch: (n, x1, y1)."""
     a, b, c = _line_from_points(ox, oy, tx, ty)
@@ -275,7 +274,7 @@ def _pitch_segment_intersection(ox, oy, tx, ty):
     return n, x1, y1
 
 
-@njit(cache=True)
+@kernel
 def _pitch_ray_intersection(ox, oy, direction):
     """Rect2D::intersection(Ray2D) for the pitch (inRightDir within 1 degree): (n, x1, y1)."""
     a, b, c = _line_from_dir(ox, oy, direction)
@@ -289,14 +288,14 @@ def _pitch_ray_intersection(ox, oy, direction):
     return n, x1, y1
 
 
-@njit(cache=True)
+@kernel
 def _ball_vel(f, k):
     """wm.ball().vel() as the goalie's world model holds it at decision time: zero when an opponent
     can kick the ball and the goalie cannot (:func:`hfo_sim.engine.strategy.wm_ball_velocity`)."""
     return wm_ball_velocity(f, k)
 
 
-@njit(cache=True)
+@kernel
 def _ball_inertia_point(f, k, n_step):
     """BallObject::inertiaPoint(n_step) in the goalie's world model."""
     return wm_ball_inertia_point(f, k, n_step)
@@ -304,7 +303,7 @@ def _ball_inertia_point(f, k, n_step):
 
 # --------------------------------------------------------------------------- world model
 
-@njit(cache=True)
+@kernel
 def _is_tackling(p):
     """PlayerObject::isTackling, approximated by the server's tackle freeze.
 
@@ -315,7 +314,7 @@ def _is_tackling(p):
     return p.tackle_cycles > 0
 
 
-@njit(cache=True)
+@kernel
 def nearest_opponent_from_ball(f, k):
     """WorldModel::opponentsFromBall().front(): (slot, distance to the ball), (-1, 0) if none."""
     bx = f.ball.x
@@ -334,7 +333,7 @@ def nearest_opponent_from_ball(f, k):
     return best, math.sqrt(best_d2)
 
 
-@njit(cache=True)
+@kernel
 def nearest_opponent_dist(f, k, x, y, default):
     """WorldModel::getOpponentNearestTo(point, count_thr, &dist): the distance, ``default`` if none.
 
@@ -352,14 +351,14 @@ def nearest_opponent_dist(f, k, x, y, default):
     return math.sqrt(best_d2) if found else default
 
 
-@njit(cache=True)
+@kernel
 def _ball_rel_to_body(f, k):
     """(ball - self).rotatedVector(-body): the ball in the body's frame (x ahead)."""
     p = f.pl[k]
     return rotate(f.ball.x - p.x, f.ball.y - p.y, -p.body)
 
 
-@njit(cache=True)
+@kernel
 def tackle_probability(f, k):
     """SelfObject::updateBallInfo: the tackle success probability, 1 - (x/2)^6 - (|y|/1.25)^6 (0 behind)."""
     rx, ry = _ball_rel_to_body(f, k)
@@ -370,7 +369,7 @@ def tackle_probability(f, k):
     return 1.0 - fail if fail < 1.0 else 0.0
 
 
-@njit(cache=True)
+@kernel
 def foul_probability(f, k, opp_min):
     """SelfObject::updateBallInfo's foul probability (exponent 10), zeroed by updateKickableState
     unless an opponent can kick the ball now (``opp_min`` = opponentReachCycle() == 0)."""
@@ -386,26 +385,26 @@ def foul_probability(f, k, opp_min):
 
 # --------------------------------------------------------------------------- L1 actions (one place each)
 
-@njit(cache=True)
+@kernel
 def _go_to_point(f, k, tx, ty, dist_thr, dash_power):
     """Body_GoToPoint(point, dist_thr, max_dash_power) with librcsc's defaults
     (dash_speed -1, cycle 100, save_recovery true, dir_thr 15)."""
     return movement.go_to_point(f, k, tx, ty, dist_thr, dash_power, -1.0, 100, True, 15.0)
 
 
-@njit(cache=True)
+@kernel
 def _turn_to_angle(f, k, angle):
     """Body_TurnToAngle(angle)."""
     return movement.turn_to_angle(f, k, angle)
 
 
-@njit(cache=True)
+@kernel
 def _stop_dash(f, k, save_recovery):
     """Body_StopDash(save_recovery)."""
     return movement.stop_dash(f, k, save_recovery)
 
 
-@njit(cache=True)
+@kernel
 def _body_intercept(f, k, save_recovery):
     """Body_Intercept(save_recovery) without a face point."""
     return intercept.body_intercept(f, k, save_recovery, ERROR_VALUE, ERROR_VALUE)
@@ -413,7 +412,7 @@ def _body_intercept(f, k, save_recovery):
 
 # --------------------------------------------------------------------------- Bhv_GoToPointLookBall
 
-@njit(cache=True)
+@kernel
 def go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, back_power_rate):
     """Bhv_GoToPointLookBall::execute (librcsc rcsc/action/bhv_go_to_point_look_ball.cpp).
 
@@ -456,7 +455,7 @@ def go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, back_power_rate):
 
 # --------------------------------------------------------------------------- the tackle
 
-@njit(cache=True)
+@kernel
 def _predict_opponent_reach_step(o, bx, by, bvx, bvy, move_angle, max_cycle):
     """TackleGenerator::predictOpponentReachStep: the first cycle < max_cycle the opponent
     (record ``o``) can reach the deflected ball, 1000 if none or the ball leaves the pitch first."""
@@ -492,7 +491,7 @@ def _predict_opponent_reach_step(o, bx, by, bvx, bvy, move_angle, max_cycle):
     return _TACKLE_NO_REACH
 
 
-@njit(cache=True)
+@kernel
 def _predict_opponents_reach_step(f, k, bx, by, bvx, bvy, move_angle):
     """TackleGenerator::predictOpponentsReachStep: the earliest step any opponent reaches the ball
     (1000 if none beats the bound: 50, or the step the ball leaves the pitch)."""
@@ -515,7 +514,7 @@ def _predict_opponents_reach_step(f, k, bx, by, bvx, bvy, move_angle):
     return _TACKLE_NO_REACH if min_step == first_min_step else min_step
 
 
-@njit(cache=True)
+@kernel
 def _tackle_evaluate(f, k, bvx, bvy):
     """TackleGenerator::evaluate: the score of a tackle that gives the ball the velocity (bvx, bvy)."""
     bx = f.ball.x
@@ -558,7 +557,7 @@ def _tackle_evaluate(f, k, bvx, bvy):
     return 10000.0 * our_goal_angle_rate * y_rate * opp_rate
 
 
-@njit(cache=True)
+@kernel
 def tackle_best_result(f, k, opp_min):
     """TackleGenerator::generate / calculate (HFO chain_action/tackle_generator.cpp): the best tackle.
 
@@ -608,7 +607,7 @@ def tackle_best_result(f, k, opp_min):
     return best_angle, best_vx, best_vy, best_score
 
 
-@njit(cache=True)
+@kernel
 def command_tackle(f, k, rel_dir, foul):
     """PlayerAgent::doTackle(power_or_dir, foul) (ActionEffector::setTackle, version >= 12: the
     direction relative to the body, normalised)."""
@@ -618,7 +617,7 @@ def command_tackle(f, k, rel_dir, foul):
     p.cmd_b = 1.0 if foul else 0.0
 
 
-@njit(cache=True)
+@kernel
 def basic_tackle(f, k, min_prob, self_min, mate_min, opp_min, kick_opp):
     """Bhv_BasicTackle(min_prob, body_thr)::execute + executeV14 (HFO src/bhv_basic_tackle.cpp).
 
@@ -668,7 +667,7 @@ def basic_tackle(f, k, min_prob, self_min, mate_min, opp_min, kick_opp):
 
 # --------------------------------------------------------------------------- Bhv_GoalieChaseBall
 
-@njit(cache=True)
+@kernel
 def is_ball_shoot_moving(f, k, kick_mate, kick_opp):
     """Bhv_GoalieChaseBall::is_ball_shoot_moving: a free ball heading for our goal (or lying just in front).
 
@@ -702,7 +701,7 @@ def is_ball_shoot_moving(f, k, kick_mate, kick_opp):
     return False
 
 
-@njit(cache=True)
+@kernel
 def is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
     """Bhv_GoalieChaseBall::is_ball_chase_situation (HFO src/bhv_goalie_chase_ball.cpp), PlayOn.
 
@@ -753,7 +752,7 @@ def is_ball_chase_situation(f, k, self_min, opp_min, kick_mate, kick_opp):
     return True
 
 
-@njit(cache=True)
+@kernel
 def go_to_catch_point(f, k, tx, ty):
     """Bhv_GoalieChaseBall::doGoToCatchPoint: dash straight at the point (forward or back) or turn to it.
 
@@ -784,7 +783,7 @@ def go_to_catch_point(f, k, tx, ty):
         command_turn(f, k, normalize_angle(rel_angle - 180.0))
 
 
-@njit(cache=True)
+@kernel
 def goalie_chase_ball(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp):
     """Bhv_GoalieChaseBall::execute (HFO src/bhv_goalie_chase_ball.cpp).
 
@@ -855,7 +854,7 @@ def goalie_chase_ball(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp):
 
 # --------------------------------------------------------------------------- Bhv_GoalieBasicMove
 
-@njit(cache=True)
+@kernel
 def goalie_target_point(f, k, mate_min, opp_min, kick_mate, kick_opp):
     """Bhv_GoalieBasicMove::getTargetPoint (HFO src/bhv_goalie_basic_move.cpp): where the goalie stands.
 
@@ -908,7 +907,7 @@ def goalie_target_point(f, k, mate_min, opp_min, kick_mate, kick_opp):
     return _BASE_MOVE_X, move_y
 
 
-@njit(cache=True)
+@kernel
 def basic_dash_power(f, k, mx, my, opp_min):
     """Bhv_GoalieBasicMove::getBasicDashPower: full power more than 3 m off in x, else by the ball's zone.
 
@@ -944,13 +943,13 @@ def basic_dash_power(f, k, mx, my, opp_min):
         return my_inc
 
 
-@njit(cache=True)
+@kernel
 def _go_to_point_look_ball_goalie(f, k, tx, ty, dist_thr, dash_power):
     """Bhv_GoalieBasicMove::doGoToPointLookBall in PlayOn: Bhv_GoToPointLookBall(target, thr, power, 0.7)."""
     go_to_point_look_ball(f, k, tx, ty, dist_thr, dash_power, _GOALIE_BACK_POWER_RATE)
 
 
-@njit(cache=True)
+@kernel
 def _do_prepare_deep_cross(f, k, mx, my, opp_min):
     """Bhv_GoalieBasicMove::doPrepareDeepCross: for a target next to a post (|y| >= goal_half_width - 0.8)
     and a ball wide of the goal (60+ degrees off its axis): go there, then face 10 degrees off the goal line."""
@@ -971,7 +970,7 @@ def _do_prepare_deep_cross(f, k, mx, my, opp_min):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _do_stop_at_move_point(f, k, mx, my):
     """Bhv_GoalieBasicMove::doStopAtMovePoint: within max(0.5, 0.1 * ball distance) of the target but
     drifting out of it: Body_StopDash(true)."""
@@ -988,7 +987,7 @@ def _do_stop_at_move_point(f, k, mx, my):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _do_move_for_dangerous_state(f, k, mx, my, opp_min, kick_opp):
     """Bhv_GoalieBasicMove::doMoveForDangerousState: more than 0.5 m off in x, the ball just in front of
     the goal (next x < -41.5, |y| < goal_half_width + 1) with an opponent within 2 m of it: block
@@ -1021,7 +1020,7 @@ def _do_move_for_dangerous_state(f, k, mx, my, opp_min, kick_opp):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _do_correct_x(f, k, mx, my, opp_min, kick_opp):
     """Bhv_GoalieBasicMove::doCorrectX: more than 0.5 m off in x and no opponent about to play (none
     kickable, none within 3 cycles) or the ball more than 18 m away: go to the target (a plain
@@ -1042,7 +1041,7 @@ def _do_correct_x(f, k, mx, my, opp_min, kick_opp):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _do_correct_body_dir(f, k, mx, my, consider_opp, kick_opp):
     """Bhv_GoalieBasicMove::doCorrectBodyDir: face along the goal line (+-90, toward the ball's side).
 
@@ -1068,7 +1067,7 @@ def _do_correct_body_dir(f, k, mx, my, consider_opp, kick_opp):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _do_go_to_move_point(f, k, mx, my, opp_min):
     """Bhv_GoalieBasicMove::doGoToMovePoint: correct y when it is off by max(0.5, 0.08 * ball distance).
 
@@ -1101,7 +1100,7 @@ def _do_go_to_move_point(f, k, mx, my, opp_min):
     return True
 
 
-@njit(cache=True)
+@kernel
 def goalie_basic_move(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp):
     """Bhv_GoalieBasicMove::execute (HFO src/bhv_goalie_basic_move.cpp): keep the goalie's position.
 
@@ -1133,7 +1132,7 @@ def goalie_basic_move(f, k, self_min, mate_min, opp_min, kick_mate, kick_opp):
 
 # --------------------------------------------------------------------------- RoleGoalie
 
-@njit(cache=True)
+@kernel
 def goalie_can_catch(f, k):
     """RoleGoalie::execute's catch condition: the ban since the last catch is over
     (time > catch_time + catch_ban_cycle), the ball nearer than catchable_area - 0.05 = 1.25 m,
@@ -1146,7 +1145,7 @@ def goalie_can_catch(f, k):
             and _CATCH_RECT_TOP <= b.y <= _CATCH_RECT_BOTTOM)
 
 
-@njit(cache=True)
+@kernel
 def goalie_act(f, k):
     """RoleGoalie::execute (HFO src/role_goalie.cpp) in PlayOn: the goalie's command for this cycle.
 

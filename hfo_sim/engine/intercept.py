@@ -74,11 +74,11 @@ import math
 import sys
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (DEG2RAD, RAD2DEG, atan2_deg, calc_first_term_geom_series, inertia_n_step_distance,
                                  inertia_n_step_point, normalize_angle)
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.movement import DASH_DIR_MIN, DASH_DIR_STEP, N_DASH_DIRS, go_to_point, turn_to_point
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, dash_dir_rate, discretize_dash_angle,
                                         effective_turn, kick_rate, player_inertia_point, safety_dash_power,
@@ -180,7 +180,7 @@ _TMP_MAX = 32
 
 # =========================================================================== small helpers
 
-@njit(cache=True)
+@kernel
 def _asin_deg(sine):
     """AngleDeg::asin_deg: arcsine in degrees, the argument clipped to [-1, 1]."""
     if sine >= 1.0:
@@ -190,7 +190,7 @@ def _asin_deg(sine):
     return math.asin(sine) * RAD2DEG
 
 
-@njit(cache=True)
+@kernel
 def _rotate(x, y, deg):
     a = deg * DEG2RAD
     c = math.cos(a)
@@ -198,7 +198,7 @@ def _rotate(x, y, deg):
     return c * x - s * y, s * x + c * y
 
 
-@njit(cache=True)
+@kernel
 def _line_dist(ox, oy, deg, px, py):
     """Line2D(origin, angle).dist(p): distance from p to the line through o in direction deg."""
     a = deg * DEG2RAD
@@ -208,7 +208,7 @@ def _line_dist(ox, oy, deg, px, py):
     return abs((la * px + lb * py + lc) / math.sqrt(la * la + lb * lb))
 
 
-@njit(cache=True)
+@kernel
 def _line_projection(x1, y1, x2, y2, px, py):
     """Line2D(p1, p2).projection(p): the foot of the perpendicular from p (p itself if the lines are parallel)."""
     la = -(y2 - y1)
@@ -224,7 +224,7 @@ def _line_projection(x1, y1, x2, y2, px, py):
     return (lb * pc - pb * lc) / tmp, (pa * lc - la * pc) / tmp
 
 
-@njit(cache=True)
+@kernel
 def _segment_dist(ox, oy, tx, ty, px, py):
     """Segment2D(o, t).dist(p)."""
     vx = tx - ox
@@ -239,7 +239,7 @@ def _segment_dist(ox, oy, tx, ty, px, py):
     return math.sqrt(min((px - ox) ** 2 + (py - oy) ** 2, (px - tx) ** 2 + (py - ty) ** 2))
 
 
-@njit(cache=True)
+@kernel
 def _normalize_accel_vec(vx, vy, ax, ay):
     """PlayerType::normalizeAccel(vel, &accel): shorten accel so vel + accel stays within player_speed_max."""
     mx = vx + ax
@@ -256,19 +256,19 @@ def _normalize_accel_vec(vx, vy, ax, ay):
     return ax, ay
 
 
-@njit(cache=True)
+@kernel
 def _can_over_speed_max(dash_power, effort):
     """PlayerType::canOverSpeedMax."""
     return abs(dash_power) * P.DASH_POWER_RATE * effort > P.AGENT_PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY)
 
 
-@njit(cache=True)
+@kernel
 def _capacity_is_empty(capacity):
     """StaminaModel::capacityIsEmpty."""
     return 0.0 <= capacity <= 1.0e-5
 
 
-@njit(cache=True)
+@kernel
 def _waits(stamina, effort, recovery, capacity, n):
     """StaminaModel::simulateWaits."""
     for _ in range(n):
@@ -276,7 +276,7 @@ def _waits(stamina, effort, recovery, capacity, n):
     return stamina, effort, recovery, capacity
 
 
-@njit(cache=True)
+@kernel
 def _dashes(stamina, effort, recovery, capacity, n, power):
     """StaminaModel::simulateDashes."""
     for _ in range(n):
@@ -284,25 +284,25 @@ def _dashes(stamina, effort, recovery, capacity, n, power):
     return stamina, effort, recovery, capacity
 
 
-@njit(cache=True)
+@kernel
 def _ball_rand(f):
     """ServerParam::ballRand() as the agents receive it (0 with HFO's --deterministic, game.noise = 0)."""
     return P.BALL_RAND * f.game.noise
 
 
-@njit(cache=True)
+@kernel
 def _player_rand(f):
     """ServerParam::playerRand() as the agents receive it."""
     return P.PLAYER_RAND * f.game.noise
 
 
-@njit(cache=True)
+@kernel
 def _bvel(f, k):
     """k's ball velocity stored by the table update (strategy.wm_ball_velocity)."""
     return f.ic[k].ball_vx, f.ic[k].ball_vy
 
 
-@njit(cache=True)
+@kernel
 def _ball_point(f, k, n):
     """BallObject::inertiaPoint(n) in k's world model."""
     b = f.ball
@@ -310,14 +310,14 @@ def _ball_point(f, k, n):
     return inertia_n_step_point(b.x, b.y, vx, vy, n, P.BALL_DECAY)
 
 
-@njit(cache=True)
+@kernel
 def _goalie_mode(f, k, bx, by, x_thr, y_thr):
     """The recurring ``goalie_mode`` test: k is a goalie, the last kick was not ours, the ball inside our area."""
     p = f.pl[k]
     return p.goalie and p.last_kicker_side != p.side and bx < x_thr and abs(by) < y_thr
 
 
-@njit(cache=True)
+@kernel
 def _push(info, n, mode, turn, dash, power, angle, sx, sy, ball_dist, stamina):
     """self_cache.push_back(InterceptInfo(...)); returns the new size."""
     if n >= info.shape[0]:
@@ -335,7 +335,7 @@ def _push(info, n, mode, turn, dash, power, angle, sx, sy, ball_dist, stamina):
     return n + 1
 
 
-@njit(cache=True)
+@kernel
 def _tmp_push(tmp, n, mode, turn, dash, power, angle, sx, sy, ball_dist, stamina):
     if n >= tmp.shape[0]:
         return n
@@ -351,7 +351,7 @@ def _tmp_push(tmp, n, mode, turn, dash, power, angle, sx, sy, ball_dist, stamina
     return n + 1
 
 
-@njit(cache=True)
+@kernel
 def _push_row(info, n, tmp, i):
     return _push(info, n, int(tmp[i, _C_MODE]), int(tmp[i, _C_TURN]), int(tmp[i, _C_DASH]), tmp[i, _C_POWER],
                  tmp[i, _C_ANGLE], tmp[i, _C_SX], tmp[i, _C_SY], tmp[i, _C_BDIST], tmp[i, _C_STAMINA])
@@ -359,7 +359,7 @@ def _push_row(info, n, tmp, i):
 
 # =========================================================================== world-model queries
 
-@njit(cache=True)
+@kernel
 def _sorted_from_ball(f, k, opponents, out):
     """Slots of k's opponents (or teammates, not k) sorted by distance from the ball (WorldModel *FromBall)."""
     n = 0
@@ -381,26 +381,26 @@ def _sorted_from_ball(f, k, opponents, out):
     return n
 
 
-@njit(cache=True)
+@kernel
 def _dist_pl(f, i, j):
     return math.sqrt((f.pl[i].x - f.pl[j].x) ** 2 + (f.pl[i].y - f.pl[j].y) ** 2)
 
 
-@njit(cache=True)
+@kernel
 def _dist_ball(f, j):
     return math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
 
 
 # =========================================================================== PlayerIntercept
 
-@njit(cache=True)
+@kernel
 def _pi_control_area(q, bx, by):
     if q.goalie and abs(bx) > THEIR_PENALTY_X and abs(by) < P.PENALTY_AREA_HALF_WIDTH:
         return P.CATCHABLE_AREA
     return P.KICKABLE_AREA
 
 
-@njit(cache=True)
+@kernel
 def _pi_turn_cycle(q, cycle, control_area, bx, by):
     """PlayerIntercept::predictTurnCycle: 0 or 1 turn (the source's single ``if``)."""
     ix, iy = player_inertia_point(q.x, q.y, q.vx, q.vy, cycle)
@@ -417,7 +417,7 @@ def _pi_turn_cycle(q, cycle, control_area, bx, by):
     return 1 if angle_diff > turn_margin else 0
 
 
-@njit(cache=True)
+@kernel
 def _pi_can_reach_after_dash(q, n_turn, max_dash, control_area, bx, by):
     """PlayerIntercept::canReachAfterDash (posCount 0: the dash corrections are 0)."""
     px, py = inertia_n_step_point(q.x, q.y, q.vx, q.vy, n_turn + max_dash, P.PLAYER_DECAY)
@@ -427,7 +427,7 @@ def _pi_can_reach_after_dash(q, n_turn, max_dash, control_area, bx, by):
     return cycles_to_reach_distance(d) <= max_dash
 
 
-@njit(cache=True)
+@kernel
 def _pi_predict_final(f, k, j, bc, nbc):
     """PlayerIntercept::predictFinal: reach estimate for the ball's last cached position."""
     q = f.pl[j]
@@ -445,7 +445,7 @@ def _pi_predict_final(f, k, j, bc, nbc):
     return max(nbc, n_turn + n_dash)
 
 
-@njit(cache=True)
+@kernel
 def _pi_predict(f, k, j, bc, nbc, max_cycle):
     """PlayerIntercept::predict: the first cached cycle at which player j (seen by k) can control the ball.
 
@@ -477,7 +477,7 @@ def _pi_predict(f, k, j, bc, nbc, max_cycle):
 
 # =========================================================================== SelfInterceptV13: one step
 
-@njit(cache=True)
+@kernel
 def _predict_no_dash(f, k, info, n):
     """SelfInterceptV13::predictNoDash: the ball comes within control without a dash. Returns (found, n)."""
     wvx, wvy = _bvel(f, k)
@@ -504,7 +504,7 @@ def _predict_no_dash(f, k, info, n):
     return True, n
 
 
-@njit(cache=True)
+@kernel
 def _one_step_dash_power(f, k, ball_rel_x, ball_rel_y, dash_angle, max_forward_accel_x, max_back_accel_x):
     """SelfInterceptV13::getOneStepDashPower: the smallest power putting the ball at the best trap distance.
 
@@ -537,7 +537,7 @@ def _one_step_dash_power(f, k, ball_rel_x, ball_rel_y, dash_angle, max_forward_a
     return -1000.0
 
 
-@njit(cache=True)
+@kernel
 def _one_dash_adjust(f, k, dash_angle, fax, fay, bax, bay, control_area, tmp, nt):
     """SelfInterceptV13::predictOneDashAdjust: one dash along dash_angle that brings the ball under control.
 
@@ -585,7 +585,7 @@ def _one_dash_adjust(f, k, dash_angle, fax, fay, bax, bay, control_area, tmp, nt
     return True, nt
 
 
-@njit(cache=True)
+@kernel
 def _predict_one_dash(f, k, info, n, tmp):
     """SelfInterceptV13::predictOneDash: the best single dash (8 directions; stamina-saving power, then full power)."""
     wvx, wvy = _bvel(f, k)
@@ -633,7 +633,7 @@ def _predict_one_dash(f, k, info, n, tmp):
     return _push_row(info, n, tmp, best)
 
 
-@njit(cache=True)
+@kernel
 def _predict_one_step(f, k, info, n, tmp):
     """SelfInterceptV13::predictOneStep: no dash, or else the best single dash (next cycle's ball)."""
     wvx, wvy = _bvel(f, k)
@@ -653,7 +653,7 @@ def _predict_one_step(f, k, info, n, tmp):
 
 # =========================================================================== SelfInterceptV13: short step
 
-@njit(cache=True)
+@kernel
 def _turn_cycle_short(f, k, cycle, bx, by, back_dash, turn_margin_dist):
     """SelfInterceptV13::predictTurnCycleShort (and the identical predictTurnCycleLong with dist control_area - 0.1).
 
@@ -687,7 +687,7 @@ def _turn_cycle_short(f, k, cycle, bx, by, back_dash, turn_margin_dist):
     return n_turn, dash_angle
 
 
-@njit(cache=True)
+@kernel
 def _dash_cycle_short(f, k, cycle, n_turn, bx, by, dash_angle, control_area, save_recovery, back_dash, tmp, nt):
     """SelfInterceptV13::predictDashCycleShort: after n_turn turns, dashes that stop the player at the ball."""
     p = f.pl[k]
@@ -749,7 +749,7 @@ def _dash_cycle_short(f, k, cycle, n_turn, bx, by, dash_angle, control_area, sav
     return nt
 
 
-@njit(cache=True)
+@kernel
 def _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash, turn_margin_dist, tmp, nt):
     """SelfInterceptV13::predictTurnDashShort."""
     n_turn, dash_angle = _turn_cycle_short(f, k, cycle, bx, by, back_dash, turn_margin_dist)
@@ -759,7 +759,7 @@ def _turn_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash
                              tmp, nt)
 
 
-@njit(cache=True)
+@kernel
 def _adjust_omni_dash(f, k, cycle, bx, by, control_area, save_recovery, back_dash, dash_rel_dir):
     """SelfInterceptV13::predictAdjustOmniDash: up to 2 side dashes that bring the player onto the ball's body line.
 
@@ -822,7 +822,7 @@ def _adjust_omni_dash(f, k, cycle, bx, by, control_area, save_recovery, back_das
     return -1, first_dash_power, mx, my, vx, vy, stamina, effort, recovery, capacity
 
 
-@njit(cache=True)
+@kernel
 def _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash, tmp, nt):
     """SelfInterceptV13::predictOmniDashShort: side dashes onto the ball's line, then dashes along the body."""
     p = f.pl[k]
@@ -894,7 +894,7 @@ def _omni_dash_short(f, k, cycle, bx, by, control_area, save_recovery, back_dash
     return nt
 
 
-@njit(cache=True)
+@kernel
 def _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp):
     """SelfInterceptV13::predictShortStep: cycles 2..5, turn-dash forward/back and omni dashes; the best per cycle."""
     wvx, wvy = _bvel(f, k)
@@ -957,7 +957,7 @@ def _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp):
 
 # =========================================================================== SelfInterceptV13: long step
 
-@njit(cache=True)
+@kernel
 def _can_back_dash_chase(f, k, cycle, angle_diff):
     """SelfInterceptV13::canBackDashChase."""
     p = f.pl[k]
@@ -980,7 +980,7 @@ def _can_back_dash_chase(f, k, cycle, angle_diff):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _predict_turn_cycle(f, k, cycle, bx, by, control_area):
     """SelfInterceptV13::predictTurnCycle: turns (with 10% less moment than max) to face the ball point.
 
@@ -1021,7 +1021,7 @@ def _predict_turn_cycle(f, k, cycle, bx, by, control_area):
     return n_turn, dash_angle, back_dash
 
 
-@njit(cache=True)
+@kernel
 def _can_reach_after_dash(f, k, n_turn, n_dash, bx, by, control_area, save_recovery, dash_angle, back_dash,
                           info, n):
     """SelfInterceptV13::canReachAfterDash: full-power dashes (stamina permitting) along dash_angle reach the ball.
@@ -1107,7 +1107,7 @@ def _can_reach_after_dash(f, k, n_turn, n_dash, bx, by, control_area, save_recov
     return False, n
 
 
-@njit(cache=True)
+@kernel
 def _predict_final(f, k, max_cycle, info, n):
     """SelfInterceptV13::predictFinal: register the ball's final point (turns + full-power dashes to it)."""
     p = f.pl[k]
@@ -1125,7 +1125,7 @@ def _predict_final(f, k, max_cycle, info, n):
     return _push(info, n, _MODE_NORMAL, n_turn, n_dash, P.MAX_DASH_POWER, 0.0, bfx, bfy, 0.0, stamina)
 
 
-@njit(cache=True)
+@kernel
 def _predict_long_step(f, k, max_cycle, save_recovery, info, n):
     """SelfInterceptV13::predictLongStep: cycles 6.. (or from the ball-line distance), up to 10 past the first hit."""
     wvx, wvy = _bvel(f, k)
@@ -1171,7 +1171,7 @@ def _predict_long_step(f, k, max_cycle, save_recovery, info, n):
     return n
 
 
-@njit(cache=True)
+@kernel
 def _sort_info(info, n):
     """std::sort(..., InterceptInfo::Cmp) of at most 16 entries: libstdc++ sorts them by insertion (stable)."""
     for i in range(1, n):
@@ -1193,7 +1193,7 @@ def _sort_info(info, n):
                 break
 
 
-@njit(cache=True)
+@alloc_kernel
 def _self_predict(f, k, max_cycle, info):
     """SelfInterceptV13::predict: one step, short steps, long steps, sorted. Returns the list size."""
     p = f.pl[k]
@@ -1219,7 +1219,7 @@ LK_NEAREST_MARGIN = 3.0                      # ... the nearest by 3 m, within ki
 LK_KICKABLE_MOVE = P.KICKABLE_AREA + P.REAL_SPEED_MAX * P.PLAYER_DECAY ** 2
 
 
-@njit(cache=True)
+@alloc_kernel
 def _last_kicker(f, k, vx, vy):
     """The new lastKickerSide of agent k (WorldModel::updateLastKicker in PlayOn); (vx, vy) the believed ball velocity."""
     p = f.pl[k]
@@ -1292,7 +1292,7 @@ def _last_kicker(f, k, vx, vy):
     return side
 
 
-@njit(cache=True)
+@kernel
 def update_last_kicker(f, k):
     """WorldModel::updateLastKicker (librcsc rcsc/player/world_model.cpp) for agent k, once per cycle.
 
@@ -1332,7 +1332,7 @@ def update_last_kicker(f, k):
 
 # =========================================================================== InterceptTable
 
-@njit(cache=True)
+@kernel
 def _create_ball_cache(f, k, bc):
     """InterceptTable::createBallCache: the ball's positions for cycles 0..30 (until it stops or leaves the pitch).
 
@@ -1370,7 +1370,7 @@ def _create_ball_cache(f, k, bc):
     return n
 
 
-@njit(cache=True)
+@kernel
 def _snapshot_check(f):
     """Compare the field with the snapshot the tables were computed from; on change store it and invalidate all."""
     s = f.ic_snap
@@ -1394,7 +1394,7 @@ def _snapshot_check(f):
     return same
 
 
-@njit(cache=True)
+@alloc_kernel
 def _predict_players(f, k, bc, nbc, opponents):
     """InterceptTable::predictOpponent / predictTeammate for viewer k."""
     t = f.ic[k]
@@ -1440,7 +1440,7 @@ def _predict_players(f, k, bc, nbc, opponents):
             t.mate_reach = min_cycle
 
 
-@njit(cache=True)
+@alloc_kernel
 def _compute_table(f, k):
     """InterceptTable::update for the agent in slot k (clear, ball cache, self, opponents, teammates)."""
     t = f.ic[k]
@@ -1484,7 +1484,7 @@ def _compute_table(f, k):
     t.valid = True
 
 
-@njit(cache=True)
+@kernel
 def update_intercept(f, k):
     """InterceptTable::update for the agent in slot k, unless already computed for this field state.
 
@@ -1496,7 +1496,7 @@ def update_intercept(f, k):
         _compute_table(f, k)
 
 
-@njit(cache=True)
+@kernel
 def update_intercept_all(f):
     """Every enabled agent's InterceptTable (as each agent's world model computes its own)."""
     for k in range(f.pl.shape[0]):
@@ -1504,7 +1504,7 @@ def update_intercept_all(f):
             update_intercept(f, k)
 
 
-@njit(cache=True)
+@kernel
 def self_reach_cycle(f, k):
     """InterceptTable::selfReachCycle: cycles until k controls the ball without exhausting stamina.
 
@@ -1514,77 +1514,77 @@ def self_reach_cycle(f, k):
     return f.ic[k].self_reach
 
 
-@njit(cache=True)
+@kernel
 def self_exhaust_reach_cycle(f, k):
     """InterceptTable::selfExhaustReachCycle."""
     update_intercept(f, k)
     return f.ic[k].self_exhaust_reach
 
 
-@njit(cache=True)
+@kernel
 def teammate_reach_cycle(f, k):
     """InterceptTable::teammateReachCycle (goalie teammates excluded; 0 when a teammate can kick; 1000 none)."""
     update_intercept(f, k)
     return f.ic[k].mate_reach
 
 
-@njit(cache=True)
+@kernel
 def second_teammate_reach_cycle(f, k):
     """InterceptTable::secondTeammateReachCycle."""
     update_intercept(f, k)
     return f.ic[k].second_mate_reach
 
 
-@njit(cache=True)
+@kernel
 def goalie_reach_cycle(f, k):
     """InterceptTable::goalieReachCycle: k's own goalie (a teammate), 1000 when not predicted."""
     update_intercept(f, k)
     return f.ic[k].goalie_reach
 
 
-@njit(cache=True)
+@kernel
 def opponent_reach_cycle(f, k):
     """InterceptTable::opponentReachCycle (0 when an opponent can kick; 1000 none)."""
     update_intercept(f, k)
     return f.ic[k].opp_reach
 
 
-@njit(cache=True)
+@kernel
 def second_opponent_reach_cycle(f, k):
     """InterceptTable::secondOpponentReachCycle."""
     update_intercept(f, k)
     return f.ic[k].second_opp_reach
 
 
-@njit(cache=True)
+@kernel
 def fastest_teammate(f, k):
     """InterceptTable::fastestTeammate: slot or -1."""
     update_intercept(f, k)
     return f.ic[k].fastest_mate
 
 
-@njit(cache=True)
+@kernel
 def second_teammate(f, k):
     """InterceptTable::secondTeammate: slot or -1."""
     update_intercept(f, k)
     return f.ic[k].second_mate
 
 
-@njit(cache=True)
+@kernel
 def fastest_opponent(f, k):
     """InterceptTable::fastestOpponent: slot or -1."""
     update_intercept(f, k)
     return f.ic[k].fastest_opp
 
 
-@njit(cache=True)
+@kernel
 def second_opponent(f, k):
     """InterceptTable::secondOpponent: slot or -1."""
     update_intercept(f, k)
     return f.ic[k].second_opp
 
 
-@njit(cache=True)
+@kernel
 def self_cache_size(f, k):
     """len(InterceptTable::selfCache()): the entries are ``f.ic_info[k, :size]`` (sorted; empty when kickable)."""
     update_intercept(f, k)
@@ -1593,13 +1593,13 @@ def self_cache_size(f, k):
 
 # =========================================================================== Body_Intercept2009
 
-@njit(cache=True)
+@kernel
 def _face_valid(x, y):
     """Vector2D::isValid: neither coordinate is ERROR_VALUE (:data:`NO_FACE`)."""
     return x != NO_FACE and y != NO_FACE
 
 
-@njit(cache=True)
+@kernel
 def _info_fields(f, k, idx):
     """(turn, dash, power, angle, ball_dist) of self-cache entry idx; idx < 0 is the default InterceptInfo()."""
     if idx < 0:
@@ -1608,7 +1608,7 @@ def _info_fields(f, k, idx):
     return r.turn, r.dash, r.power, r.angle, r.ball_dist
 
 
-@njit(cache=True)
+@kernel
 def _best_intercept(f, k, save_recovery):
     """Body_Intercept2009::getBestIntercept (USE_GOALIE_MODE on): index of the chosen self-cache entry, -1 if empty.
 
@@ -1766,7 +1766,7 @@ def _best_intercept(f, k, save_recovery):
     return 0
 
 
-@njit(cache=True)
+@alloc_kernel
 def _kickable_opponent_check(f, k):
     """Body_Intercept2009::doKickableOpponentCheck: an opponent can kick a ball within 2 m and stands farther from
     our goal than us → go to where it will be next cycle (Body_GoToPoint(..., 0.1, 100, -1, 1, true, 15))."""
@@ -1788,7 +1788,7 @@ def _kickable_opponent_check(f, k):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _nearest_opponent_dist(f, k):
     """Distance from k to the nearest opponent (WorldModel::getOpponentNearestToSelf(5)); inf when none."""
     best = math.inf
@@ -1799,7 +1799,7 @@ def _nearest_opponent_dist(f, k):
     return best
 
 
-@njit(cache=True)
+@kernel
 def _wait_turn(f, k, tx, ty, reach, turn, face_x, face_y):
     """Body_Intercept2009::doWaitTurn: when the ball will come to us anyway, turn toward the face point instead.
 
@@ -1856,7 +1856,7 @@ def _wait_turn(f, k, tx, ty, reach, turn, face_x, face_y):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _inertia_dash(f, k, tx, ty, reach, power, angle, save_recovery, face_x, face_y):
     """Body_Intercept2009::doInertiaDash: the dash toward the intercept point, adjusted to stop there.
 
@@ -1941,7 +1941,7 @@ def _inertia_dash(f, k, tx, ty, reach, power, angle, save_recovery, face_x, face
     return True
 
 
-@njit(cache=True)
+@kernel
 def body_intercept(f, k, save_recovery=True, face_x=NO_FACE, face_y=NO_FACE):
     """Body_Intercept2009::execute (librcsc rcsc/action/body_intercept2009.cpp; Body_Intercept is its typedef).
 

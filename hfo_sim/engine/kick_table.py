@@ -58,10 +58,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import DEG2RAD, angle_diff, atan2_deg
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.player_type import kick_rate
 from hfo_sim.engine.world import self_kick_rate, sorted_from
 
@@ -153,7 +153,7 @@ FAR_DIST = _bound(_DIST_LO, P.PLAYER_SIZE + P.KICKABLE_MARGIN * FAR_SIDE_RATE + 
 
 # --------------------------------------------------------------------------- geometry helpers
 
-@njit(cache=True)
+@kernel
 def _set_length(x, y, length):
     """Vector2D::setLength: scale to ``length``; a vector shorter than 1e-6 is left as it is."""
     mag = math.sqrt(x * x + y * y)
@@ -163,7 +163,7 @@ def _set_length(x, y, length):
     return x * s, y * s
 
 
-@njit(cache=True)
+@kernel
 def _rotate(x, y, deg):
     """Vector2D::rotate(deg)."""
     c = math.cos(deg * DEG2RAD)
@@ -171,7 +171,7 @@ def _rotate(x, y, deg):
     return x * c - y * s, x * s + y * c
 
 
-@njit(cache=True)
+@kernel
 def _quadratic(a, b, c):
     """QUADRATIC_FOMULA of circle_2d.cpp: (n, sol1, sol2); a discriminant within 1e-5 of 0 is one root."""
     d = b * b - 4.0 * a * c
@@ -183,7 +183,7 @@ def _quadratic(a, b, c):
     return 2, (-b + d) / (2.0 * a), (-b - d) / (2.0 * a)
 
 
-@njit(cache=True)
+@kernel
 def circle_ray_intersection(cx, cy, r, ox, oy, dir_deg):
     """Circle2D::intersection(Ray2D) (rcsc/geom/circle_2d.cpp): where the ray from (ox, oy) along dir_deg meets the circle.
 
@@ -232,7 +232,7 @@ def circle_ray_intersection(cx, cy, r, ox, oy, dir_deg):
     return n, x1, y1, x2, y2
 
 
-@njit(cache=True)
+@kernel
 def calc_max_velocity(target_angle_deg, kick_rate_, ball_vx, ball_vy):
     """KickTable::calc_max_velocity (kick_table.cpp): the fastest ball velocity along target_angle one kick can give.
 
@@ -426,21 +426,21 @@ for _a in (STATE_X, STATE_Y, STATE_DIST, STATE_KRATE, PATH_ORIGIN, PATH_DEST, PA
 
 # --------------------------------------------------------------------------- state flags
 
-@njit(cache=True)
+@kernel
 def _in_their_penalty_area(x, y):
     """The static Rect2D of checkInterfereAt: their penalty area, edges included."""
     return (P.PENALTY_AREA_X <= x <= P.PENALTY_AREA_X + P.PENALTY_AREA_LENGTH
             and -P.PENALTY_AREA_HALF_WIDTH <= y <= P.PENALTY_AREA_HALF_WIDTH)
 
 
-@njit(cache=True)
+@kernel
 def _player_inertia_point(x, y, vx, vy, n_step):
     """PlayerType::inertiaPoint (inertia_n_step_point with std::pow)."""
     k = (1.0 - math.pow(P.PLAYER_DECAY, float(n_step))) / (1.0 - P.PLAYER_DECAY)
     return x + vx * k, y + vy * k
 
 
-@njit(cache=True)
+@kernel
 def _check_interfere_at(f, opp, n_opp, sx, sy):
     """KickTable::checkInterfereAt: what the opponents could do to a ball at (sx, sy) next cycle.
 
@@ -486,7 +486,7 @@ def _check_interfere_at(f, opp, n_opp, sx, sy):
     return flag
 
 
-@njit(cache=True)
+@kernel
 def _check_interfere_after_release(f, opp, n_opp, tx, ty, first_speed, cycle, sx, sy):
     """KickTable::checkInterfereAfterRelease (one state): flags for a release from (sx, sy) toward (tx, ty).
 
@@ -534,7 +534,7 @@ def _check_interfere_after_release(f, opp, n_opp, tx, ty, first_speed, cycle, sx
     return flag
 
 
-@njit(cache=True)
+@kernel
 def _create_state_cache(f, k, opp, n_opp, cache_x, cache_y, cache_krate, cache_flag):
     """KickTable::createStateCache: the grid around the kicker's next two positions, with the opponents' flags.
 
@@ -569,7 +569,7 @@ def _create_state_cache(f, k, opp, n_opp, cache_x, cache_y, cache_krate, cache_f
     return cur_krate, cur_flag
 
 
-@njit(cache=True)
+@kernel
 def _check_collision_after_release(f, k, tx, ty, first_speed, cur_flag, cache_x, cache_y, cache_flag):
     """KickTable::checkCollisionAfterRelease: set or clear SELF_COLLISION on every state. Returns the current state's flag.
 
@@ -605,7 +605,7 @@ def _check_collision_after_release(f, k, tx, ty, first_speed, cur_flag, cache_x,
 
 # --------------------------------------------------------------------------- the searches
 
-@njit(cache=True)
+@kernel
 def _push(c_flag, c_n, c_pos, c_speed, c_power, n_cand):
     """M_candidates.push_back(Sequence()): a fresh candidate (flag 0, no positions, speed 0, power 10000)."""
     c_flag[n_cand] = 0
@@ -615,7 +615,7 @@ def _push(c_flag, c_n, c_pos, c_speed, c_power, n_cand):
     return n_cand + 1
 
 
-@njit(cache=True)
+@kernel
 def agent_rands(f):
     """(player_rand, ball_rand, kick_rand) as the agent's world model has them.
 
@@ -627,7 +627,7 @@ def agent_rands(f):
     return P.PLAYER_RAND * g, P.BALL_RAND * g, AGENT_KICK_RAND
 
 
-@njit(cache=True)
+@kernel
 def _noise_rates(f, k):
     """The kick-noise terms the two- and three-step searches share: (my_noise, pos_rate + speed_rate)."""
     p = f.pl[k]
@@ -643,7 +643,7 @@ def _noise_rates(f, k):
     return my_noise, pos_rate + speed_rate
 
 
-@njit(cache=True)
+@kernel
 def _simulate_one_step(f, k, tx, ty, first_speed, cur_krate, cur_flag,
                        c_flag, c_n, c_pos, c_speed, c_power, n_cand):
     """KickTable::simulateOneStep: the release in one kick. Returns (found, n_cand).
@@ -685,7 +685,7 @@ def _simulate_one_step(f, k, tx, ty, first_speed, cur_krate, cur_flag,
     return True, n_cand
 
 
-@njit(cache=True)
+@kernel
 def _simulate_two_step(f, k, tx, ty, first_speed, cur_krate, cur_flag, cache_x, cache_y, cache_krate, cache_flag,
                        c_flag, c_n, c_pos, c_speed, c_power, n_cand):
     """KickTable::simulateTwoStep: one kick to a state of the next cycle, then the release. Returns n_cand.
@@ -766,7 +766,7 @@ def _simulate_two_step(f, k, tx, ty, first_speed, cur_krate, cur_flag, cache_x, 
     return n_cand
 
 
-@njit(cache=True)
+@kernel
 def _simulate_three_step(f, k, tx, ty, first_speed, cur_krate, cur_flag, cache_x, cache_y, cache_krate, cache_flag,
                          c_flag, c_n, c_pos, c_speed, c_power, n_cand):
     """KickTable::simulateThreeStep: two kicks through two states, then the release. Returns (found, n_cand).
@@ -886,7 +886,7 @@ def _simulate_three_step(f, k, tx, ty, first_speed, cur_krate, cur_flag, cache_x
     return success_count > 0, n_cand
 
 
-@njit(cache=True)
+@kernel
 def _evaluate(first_speed, allowable_speed, c_flag, c_n, c_speed, c_power, c_score, n_cand):
     """KickTable::evaluate: score every candidate (higher is better)."""
     for i in range(n_cand):
@@ -925,7 +925,7 @@ def _evaluate(first_speed, allowable_speed, c_flag, c_n, c_speed, c_power, c_sco
         c_score[i] = score
 
 
-@njit(cache=True)
+@alloc_kernel
 def _simulate(f, k, tx, ty, first_speed, first_speed_thr, max_step, carry_flag, out_pos):
     """KickTable::simulate. Writes the best sequence's ball positions into out_pos (3, 2).
 
@@ -987,7 +987,7 @@ def _simulate(f, k, tx, ty, first_speed, first_speed_thr, max_step, carry_flag, 
     return success, c_speed[best], c_power[best], c_n[best], c_flag[best], c_score[best], cur_flag
 
 
-@njit(cache=True)
+@kernel
 def kick_table_sequence(f, k, tx, ty, first_speed, first_speed_thr, max_step, out_pos):
     """KickTable::simulate with the whole result: (success, speed, power, n_steps, flag, score).
 
@@ -1000,7 +1000,7 @@ def kick_table_sequence(f, k, tx, ty, first_speed, first_speed_thr, max_step, ou
     return success, speed, power, n, flag, score
 
 
-@njit(cache=True)
+@alloc_kernel
 def kick_table_simulate(f, k, tx, ty, first_speed, first_speed_thr, max_step):
     """KickTable::simulate (kick_table.cpp): the best kick sequence toward (tx, ty) at first_speed.
 
@@ -1015,7 +1015,7 @@ def kick_table_simulate(f, k, tx, ty, first_speed, first_speed_thr, max_step):
     return success, speed, power, n, out_pos[0, 0], out_pos[0, 1]
 
 
-@njit(cache=True)
+@alloc_kernel
 def kick_table_simulate_carry(f, k, tx, ty, first_speed, first_speed_thr, max_step, carry_flag):
     """:func:`kick_table_simulate` for a second (third...) call in the same cycle.
 

@@ -35,10 +35,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import DEG2RAD, angle_diff, atan2_deg, normalize_angle, polar
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kick_table import (
     _in_their_penalty_area, _player_inertia_point, _rotate, _set_length, _simulate, agent_rands,
     circle_ray_intersection,
@@ -98,20 +98,20 @@ _EPS = 1.0e-10                    # rcsc::EPS
 
 # --------------------------------------------------------------------------- small helpers
 
-@njit(cache=True)
+@kernel
 def _kick_accel(f, k, ax, ay):
     """PlayerAgent::doKick(|a| / kickRate, a.th() - body): the kick giving the ball the acceleration (ax, ay)."""
     p = f.pl[k]
     command_kick(f, k, math.sqrt(ax * ax + ay * ay) / self_kick_rate(f, k), atan2_deg(ay, ax) - p.body)
 
 
-@njit(cache=True)
+@kernel
 def _inertia_final_point(x, y, vx, vy):
     """PlayerType::inertiaFinalPoint (inertia_final_point: pos + vel / (1 - decay))."""
     return x + vx / (1.0 - P.PLAYER_DECAY), y + vy / (1.0 - P.PLAYER_DECAY)
 
 
-@njit(cache=True)
+@kernel
 def _kick_noise_rates(f, k):
     """(my_noise, current_pos_rate + current_speed_rate) as Body_HoldBall2008 computes them."""
     p = f.pl[k]
@@ -127,7 +127,7 @@ def _kick_noise_rates(f, k):
     return my_noise, pos_rate + speed_rate
 
 
-@njit(cache=True)
+@alloc_kernel
 def exist_kickable_opponent(f, k):
     """WorldModel::existKickableOpponent (world_model.cpp check_player_kickable) under fullstate.
 
@@ -152,7 +152,7 @@ def exist_kickable_opponent(f, k):
 
 # --------------------------------------------------------------------------- Body_StopBall
 
-@njit(cache=True)
+@kernel
 def _stop_ball_accel(f, k):
     """Body_StopBall::calcAccel: (accel_radius, accel_angle) of the kick that stops the ball near the player.
 
@@ -202,7 +202,7 @@ def _stop_ball_accel(f, k):
     return accel_radius, accel_angle
 
 
-@njit(cache=True)
+@kernel
 def stop_ball(f, k):
     """Body_StopBall::execute (librcsc rcsc/action/body_stop_ball.cpp): kick so the ball stays by the player.
 
@@ -222,7 +222,7 @@ def stop_ball(f, k):
 
 # --------------------------------------------------------------------------- Body_HoldBall2008
 
-@njit(cache=True)
+@kernel
 def _evaluate_keep_point(f, k, opp, n_opp, kx, ky):
     """Body_HoldBall2008::evaluateKeepPoint: 100 minus penalties for opponents that could take a ball at (kx, ky).
 
@@ -289,7 +289,7 @@ def _evaluate_keep_point(f, k, opp, n_opp, kx, ky):
     return score
 
 
-@njit(cache=True)
+@kernel
 def _hold_keep_point_ok(f, k, krate_now, my_noise, rates, x, y, dist, dir_diff, check_noise):
     """createKeepPoints' tests of one candidate; returns its kick rate, or -1 when it is dropped."""
     b = f.ball
@@ -322,7 +322,7 @@ def _hold_keep_point_ok(f, k, krate_now, my_noise, rates, x, y, dist, dir_diff, 
     return -1.0
 
 
-@njit(cache=True)
+@kernel
 def _hold_search_keep_point(f, k, opp, n_opp):
     """Body_HoldBall2008::searchKeepPoint / createKeepPoints / evaluateKeepPoints: the best keep point.
 
@@ -377,7 +377,7 @@ def _hold_search_keep_point(f, k, opp, n_opp):
     return found, best_x, best_y
 
 
-@njit(cache=True)
+@kernel
 def _hold_avoid_opponent(f, k, opp, n_opp):
     """Body_HoldBall2008::avoidOpponent: kick the ball to the best keep point, if there is one."""
     found, x, y = _hold_search_keep_point(f, k, opp, n_opp)
@@ -388,7 +388,7 @@ def _hold_avoid_opponent(f, k, opp, n_opp):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _hold_keep_front(f, k, opp, n_opp):
     """Body_HoldBall2008::keepFront: one kick to just in front of the body (0.435 m) if it is safe."""
     p = f.pl[k]
@@ -410,7 +410,7 @@ def _hold_keep_front(f, k, opp, n_opp):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _hold_keep_reverse(f, k, opp, n_opp, kick_target_x, kick_target_y):
     """Body_HoldBall2008::keepReverse: keep the ball on the far side from the next kick's target.
 
@@ -463,7 +463,7 @@ def _hold_keep_reverse(f, k, opp, n_opp, kick_target_x, kick_target_y):
     return False
 
 
-@njit(cache=True)
+@kernel
 def turn_to_point(f, k, x, y, cycle):
     """Body_TurnToPoint::execute (librcsc rcsc/action/basic_actions.cpp): turn toward (x, y) seen from inertiaPoint(cycle).
 
@@ -476,7 +476,7 @@ def turn_to_point(f, k, x, y, cycle):
     return not abs(rel) < 1.0
 
 
-@njit(cache=True)
+@kernel
 def _hold_turn_to_point(f, k, opp, n_opp, do_turn, turn_target_x, turn_target_y):
     """Body_HoldBall2008::turnToPoint: turn (the ball stays kickable by inertia) if the next ball position is safe.
 
@@ -511,7 +511,7 @@ def _hold_turn_to_point(f, k, opp, n_opp, do_turn, turn_target_x, turn_target_y)
     return True
 
 
-@njit(cache=True)
+@alloc_kernel
 def hold_ball(f, k, do_turn, turn_target_x, turn_target_y, kick_target_x, kick_target_y):
     """Body_HoldBall2008::execute (librcsc rcsc/action/body_hold_ball2008.cpp): keep the ball away from the opponents.
 
@@ -545,7 +545,7 @@ def hold_ball(f, k, do_turn, turn_target_x, turn_target_y, kick_target_x, kick_t
 
 # --------------------------------------------------------------------------- Body_SmartKick
 
-@njit(cache=True)
+@alloc_kernel
 def smart_kick_carry(f, k, tx, ty, first_speed, first_speed_thr, max_step, carry):
     """:func:`smart_kick` for a later call in the same cycle: returns (executed, carry).
 
@@ -571,7 +571,7 @@ def smart_kick_carry(f, k, tx, ty, first_speed, first_speed_thr, max_step, carry
     return False, carry
 
 
-@njit(cache=True)
+@kernel
 def smart_kick(f, k, tx, ty, first_speed, first_speed_thr, max_step):
     """Body_SmartKick::execute (librcsc rcsc/action/body_smart_kick.cpp): kick toward (tx, ty) at first_speed.
 
@@ -587,7 +587,7 @@ def smart_kick(f, k, tx, ty, first_speed, first_speed_thr, max_step):
 
 # --------------------------------------------------------------------------- Body_KickOneStep
 
-@njit(cache=True)
+@kernel
 def max_possible_vel(target_angle_deg, krate, ball_vx, ball_vy):
     """Body_KickOneStep::get_max_possible_vel (body_kick_one_step.cpp): the fastest one-kick velocity along target_angle.
 
@@ -624,7 +624,7 @@ def max_possible_vel(target_angle_deg, krate, ball_vx, ball_vy):
     return x1, y1
 
 
-@njit(cache=True)
+@kernel
 def kick_one_step(f, k, tx, ty, first_speed, force_mode):
     """Body_KickOneStep::execute (librcsc rcsc/action/body_kick_one_step.cpp): one kick toward (tx, ty).
 
@@ -658,7 +658,7 @@ def kick_one_step(f, k, tx, ty, first_speed, force_mode):
 
 # --------------------------------------------------------------------------- Body_ClearBall2009
 
-@njit(cache=True)
+@kernel
 def _free_angle(f, k, bx, by, angle):
     """get_free_angle: the smallest angle between ``angle`` and an opponent's direction from the ball, at most 360."""
     v = 1.7976931348623157e308              # std::numeric_limits<double>::max()
@@ -671,7 +671,7 @@ def _free_angle(f, k, bx, by, angle):
     return min(v, CLEAR_FREE_ANGLE_MAX)
 
 
-@njit(cache=True)
+@kernel
 def clear_course(f, k):
     """get_clear_course / get_clear_course_recursive (body_clear_ball2009.cpp): the clear direction (deg).
 
@@ -722,7 +722,7 @@ def clear_course(f, k):
         return -y_sign * 3.0
 
 
-@njit(cache=True)
+@kernel
 def clear_ball(f, k):
     """Body_ClearBall2009::execute (librcsc rcsc/action/body_clear_ball2009.cpp): kick the ball away from danger.
 

@@ -33,11 +33,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (DEG2RAD, RAD2DEG, atan2_deg, calc_first_term_geom_series, inertia_n_step_point,
                                  is_left_of, normalize_angle)
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.player_type import (dash_dir_rate, discretize_dash_angle, effective_turn, player_inertia_point,
                                         safety_dash_power, stamina_simulate_dash)
 from hfo_sim.engine.strategy import wm_ball_velocity
@@ -76,7 +75,7 @@ _SEGMENT_CALC_ERROR = 1.0e-9      # Segment2D::CALC_ERROR
 
 # --------------------------------------------------------------------------- turns
 
-@njit(cache=True)
+@kernel
 def turn_to_angle(f, k, angle):
     """Body_TurnToAngle::execute (librcsc rcsc/action/basic_actions.cpp): turn the body toward ``angle`` (global, deg).
 
@@ -87,7 +86,7 @@ def turn_to_angle(f, k, angle):
     return True
 
 
-@njit(cache=True)
+@kernel
 def turn_to_point(f, k, tx, ty, cycle=1):
     """Body_TurnToPoint::execute (librcsc rcsc/action/basic_actions.cpp): face (tx, ty) as seen from where inertia
     carries the player in ``cycle`` cycles (default 1, the constructor's).
@@ -102,7 +101,7 @@ def turn_to_point(f, k, tx, ty, cycle=1):
     return not abs(rel) < 1.0
 
 
-@njit(cache=True)
+@kernel
 def turn_to_ball(f, k, cycle=1):
     """Body_TurnToBall::execute (librcsc rcsc/action/basic_actions.cpp): Body_TurnToPoint(ball in ``cycle``, cycle)."""
     b = f.ball
@@ -111,7 +110,7 @@ def turn_to_ball(f, k, cycle=1):
     return turn_to_point(f, k, bx, by, cycle)
 
 
-@njit(cache=True)
+@kernel
 def body_neck_to_point(f, k, tx, ty):
     """Bhv_BodyNeckToPoint::execute (librcsc rcsc/action/basic_actions.cpp), body part: turn toward (tx, ty).
 
@@ -125,7 +124,7 @@ def body_neck_to_point(f, k, tx, ty):
     return True
 
 
-@njit(cache=True)
+@kernel
 def body_neck_to_ball(f, k):
     """Bhv_BodyNeckToBall::execute (librcsc rcsc/action/basic_actions.cpp): Bhv_BodyNeckToPoint(ball pos + vel)."""
     b = f.ball
@@ -133,7 +132,7 @@ def body_neck_to_ball(f, k):
     return body_neck_to_point(f, k, b.x + vx, b.y + vy)
 
 
-@njit(cache=True)
+@kernel
 def neck_body_to_point(f, k, tx, ty, angle_buf=0.0):
     """Bhv_NeckBodyToPoint::execute (librcsc rcsc/action/basic_actions.cpp), body part.
 
@@ -151,7 +150,7 @@ def neck_body_to_point(f, k, tx, ty, angle_buf=0.0):
     return True
 
 
-@njit(cache=True)
+@kernel
 def neck_body_to_ball(f, k, angle_buf=0.0):
     """Bhv_NeckBodyToBall::execute (librcsc rcsc/action/basic_actions.cpp): Bhv_NeckBodyToPoint(ball pos + vel)."""
     b = f.ball
@@ -161,7 +160,7 @@ def neck_body_to_ball(f, k, angle_buf=0.0):
 
 # --------------------------------------------------------------------------- stop
 
-@njit(cache=True)
+@kernel
 def stop_dash(f, k, save_recovery):
     """Body_StopDash::execute (librcsc rcsc/action/body_stop_dash.cpp): the one dash that leaves the least speed.
 
@@ -205,13 +204,13 @@ def stop_dash(f, k, save_recovery):
 
 # --------------------------------------------------------------------------- go to point
 
-@njit(cache=True)
+@kernel
 def _segment_contains(px, py, ox, oy, tx, ty):
     """Segment2D::contains: p inside the box spanned by the segment's ends."""
     return (px - ox) * (px - tx) <= _SEGMENT_CALC_ERROR and (py - oy) * (py - ty) <= _SEGMENT_CALC_ERROR
 
 
-@njit(cache=True)
+@kernel
 def _quadratic(a, b, c):
     """QUADRATIC_FOMULA (rcsc/geom/circle_2d.cpp): (n_sol, sol1, sol2); a tiny discriminant counts as one root."""
     d = b * b - 4.0 * a * c
@@ -223,7 +222,7 @@ def _quadratic(a, b, c):
     return 2, (-b + d) / (2.0 * a), (-b - d) / (2.0 * a)
 
 
-@njit(cache=True)
+@kernel
 def circle_segment_intersections(cx, cy, r, ox, oy, tx, ty):
     """Circle2D::intersection(Segment2D) (rcsc/geom/circle_2d.cpp): how many points of the segment lie on the circle."""
     # Segment2D::line(): Line2D(origin, terminal)
@@ -252,7 +251,7 @@ def circle_segment_intersections(cx, cy, r, ox, oy, tx, ty):
     return n
 
 
-@njit(cache=True)
+@kernel
 def _gtp_check_goal_post(f, k, tx, ty):
     """Body_GoToPoint2010::checkGoalPost: a target whose path meets a post of our goal moves beside the post.
 
@@ -281,7 +280,7 @@ def _gtp_check_goal_post(f, k, tx, ty):
     return post_x + (_POST_COLLISION_DIST + 0.1) * math.cos(a), post_y + (_POST_COLLISION_DIST + 0.1) * math.sin(a)
 
 
-@njit(cache=True)
+@kernel
 def _gtp_adjust_dash(f, k, tx, ty, dist_thr, max_dash_power, cycle, save_recovery, dir_thr):
     """Body_GoToPoint2010::doAdjustDash: an omni-directional dash when the target is near but off to the side.
 
@@ -389,7 +388,7 @@ def _gtp_adjust_dash(f, k, tx, ty, dist_thr, max_dash_power, cycle, save_recover
     return False
 
 
-@njit(cache=True)
+@kernel
 def _gtp_turn(f, k, tx, ty, dist_thr, cycle, dir_thr):
     """Body_GoToPoint2010::doTurn: turn when the target lies outside the cone asin(dist_thr / dist) (at least dir_thr).
 
@@ -423,7 +422,7 @@ def _gtp_turn(f, k, tx, ty, dist_thr, cycle, dir_thr):
     return True, back_mode
 
 
-@njit(cache=True)
+@kernel
 def _gtp_dash(f, k, tx, ty, max_dash_power, dash_speed, cycle, save_recovery, back_mode):
     """Body_GoToPoint2010::doDash: the dash whose speed, coasting afterwards, covers the distance in ``cycle`` cycles.
 
@@ -462,7 +461,7 @@ def _gtp_dash(f, k, tx, ty, max_dash_power, dash_speed, cycle, save_recovery, ba
     return True
 
 
-@njit(cache=True)
+@kernel
 def _asin_deg(sine):
     """AngleDeg::asin_deg: arcsine in degrees, the argument clipped to [-1, 1]."""
     if sine >= 1.0:
@@ -472,7 +471,7 @@ def _asin_deg(sine):
     return math.asin(sine) * RAD2DEG
 
 
-@njit(cache=True)
+@kernel
 def go_to_point(f, k, tx, ty, dist_thr, max_dash_power, dash_speed=GTP_DEFAULT_DASH_SPEED,
                 cycle=GTP_DEFAULT_CYCLE, save_recovery=True, dir_thr=GTP_DEFAULT_DIR_THR):
     """Body_GoToPoint2010::execute (librcsc rcsc/action/body_go_to_point2010.cpp; Body_GoToPoint is its typedef).

@@ -64,11 +64,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (angle_diff, atan2_deg, calc_first_term_geom_series_last,
                                  calc_length_geom_series, dist, dist2, normalize_angle, polar, rotate)
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.vision import dir_range_count
 from hfo_sim.engine.world import is_kickable, is_opponent, is_teammate, self_kick_rate, sorted_from
@@ -153,26 +153,26 @@ def new_route_buffer(n_slots):
 
 # --------------------------------------------------------------------------- world model
 
-@njit(cache=True)
+@kernel
 def offside_line_x(f, k):
     """WorldModel::offsideLineX of player k: the value :func:`hfo_sim.engine.strategy.update_lines` stored this cycle."""
     return f.pl[k].their_defense_line_x
 
 
-@njit(cache=True)
+@kernel
 def our_defense_line_x(f, k):
     """WorldModel::ourDefenseLineX of player k: the value :func:`hfo_sim.engine.strategy.update_lines` stored this cycle."""
     return f.pl[k].our_defense_line_x
 
 
-@njit(cache=True)
+@kernel
 def _is_left_equal_of(a, b):
     """AngleDeg::isLeftEqualOf: b - a in [0, 180) modulo 360."""
     diff = b - a
     return (0.0 <= diff < 180.0) or diff < -180.0
 
 
-@njit(cache=True)
+@kernel
 def _is_within(a, left, right):
     """AngleDeg::isWithin(left, right)."""
     if _is_left_equal_of(left, right):
@@ -180,7 +180,7 @@ def _is_within(a, left, right):
     return _is_left_equal_of(a, right) or _is_left_equal_of(left, a)
 
 
-@njit(cache=True)
+@kernel
 def _in_shrinked_pitch(x, y):
     """Rect2D::contains of Force_Pass's shrinked_pitch (the pitch less 3 m on every side)."""
     hx = P.PITCH_HALF_LENGTH - SHRINKED_PITCH_MARGIN
@@ -190,7 +190,7 @@ def _in_shrinked_pitch(x, y):
 
 # --------------------------------------------------------------------------- Force_Pass
 
-@njit(cache=True)
+@kernel
 def can_kick_by_one_step(f, k, first_speed, target_angle):
     """Force_Pass::can_kick_by_one_step: kick_rate * max_power > |polar(first_speed, angle) - ball vel|."""
     vx, vy = polar(first_speed, target_angle)
@@ -199,7 +199,7 @@ def can_kick_by_one_step(f, k, first_speed, target_angle):
     return self_kick_rate(f, k) * P.MAX_POWER > math.sqrt(ax * ax + ay * ay)
 
 
-@njit(cache=True)
+@kernel
 def verify_direct_pass(f, k, tx, ty, target_dist, target_angle, first_speed):
     """Force_Pass::verify_direct_pass: no opponent within 3 m of the target or able to cut the line in time.
 
@@ -232,7 +232,7 @@ def verify_direct_pass(f, k, tx, ty, target_dist, target_angle, first_speed):
     return True
 
 
-@njit(cache=True)
+@kernel
 def verify_through_pass(f, k, receiver_x, receiver_y, tx, ty, target_dist, target_angle, first_speed):
     """Force_Pass::verify_through_pass: the receiver must be nearer the target than every opponent, and no
     opponent may cut the line (as in :func:`verify_direct_pass`, without the angle filter).
@@ -277,7 +277,7 @@ def verify_through_pass(f, k, receiver_x, receiver_y, tx, ty, target_dist, targe
     return True
 
 
-@njit(cache=True)
+@kernel
 def _push(routes, n, kind, r, x, y, speed, one_step):
     if n >= routes.shape[0]:
         return n
@@ -291,14 +291,14 @@ def _push(routes, n, kind, r, x, y, speed, one_step):
     return n + 1
 
 
-@njit(cache=True)
+@kernel
 def _receiver_base_pos(f, r):
     """The receiver's predicted position: pos + vel / player_decay * min(velCount + 1, 2) (velCount 0)."""
     p = f.pl[r]
     return p.x + p.vx / P.PLAYER_DECAY, p.y + p.vy / P.PLAYER_DECAY
 
 
-@njit(cache=True)
+@kernel
 def _direct_first_speed(receiver_dist):
     """The first speed loop of create_direct_pass / create_forced_pass: end speed 1.5, lowered by 0.1 while > 0.8."""
     end_speed = DIRECT_END_SPEED
@@ -313,7 +313,7 @@ def _direct_first_speed(receiver_dist):
     return first_speed
 
 
-@njit(cache=True)
+@kernel
 def create_direct_pass(f, k, r, routes, n):
     """Force_Pass::create_direct_pass: up to three direct passes to receiver slot r; returns the new count.
 
@@ -368,7 +368,7 @@ def create_direct_pass(f, k, r, routes, n):
     return n
 
 
-@njit(cache=True)
+@kernel
 def create_lead_pass(f, k, r, routes, n):
     """Force_Pass::create_lead_pass: passes to points at the receiver's distance, turned off its direction.
 
@@ -452,7 +452,7 @@ def create_lead_pass(f, k, r, routes, n):
     return n
 
 
-@njit(cache=True)
+@kernel
 def create_through_pass(f, k, r, routes, n):
     """Force_Pass::create_through_pass: passes into the space in front of the receiver.
 
@@ -529,7 +529,7 @@ def create_through_pass(f, k, r, routes, n):
     return n
 
 
-@njit(cache=True)
+@kernel
 def create_forced_pass(f, k, r, routes, n):
     """Force_Pass::create_forced_pass: the direct pass to the receiver's predicted position, unverified."""
     bpx, bpy = _receiver_base_pos(f, r)
@@ -542,7 +542,7 @@ def create_forced_pass(f, k, r, routes, n):
                  can_kick_by_one_step(f, k, first_speed, receiver_angle))
 
 
-@njit(cache=True)
+@kernel
 def evaluate_routes(f, k, routes, n):
     """Force_Pass::evaluate_routes: score = 1000 * opp_dist_rate * x_diff_rate * pos_conf * dir_conf
     * offense_rate * front_space_rate (* 1.2 for a one-kick pass).
@@ -595,7 +595,7 @@ def evaluate_routes(f, k, routes, n):
         routes[i, R_SCORE] = score
 
 
-@njit(cache=True)
+@kernel
 def _receiver_ok(f, k, r):
     """The receiver filter of create_routes / create_routes_to_player."""
     t = f.pl[r]
@@ -609,7 +609,7 @@ def _receiver_ok(f, k, r):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _routes_for(f, k, r, routes, n):
     n = create_direct_pass(f, k, r, routes, n)
     n = create_lead_pass(f, k, r, routes, n)
@@ -618,7 +618,7 @@ def _routes_for(f, k, r, routes, n):
     return n
 
 
-@njit(cache=True)
+@alloc_kernel
 def create_routes(f, k, routes):
     """Force_Pass::create_routes: the routes to every eligible teammate (teammatesFromSelf order), scored."""
     s = f.pl[k]
@@ -634,7 +634,7 @@ def create_routes(f, k, routes):
     return n
 
 
-@njit(cache=True)
+@kernel
 def create_routes_to_player(f, k, r, routes):
     """Force_Pass::create_routes_to_player: the routes to teammate slot r only, scored."""
     n = 0
@@ -645,7 +645,7 @@ def create_routes_to_player(f, k, r, routes):
     return n
 
 
-@njit(cache=True)
+@kernel
 def _max_route(routes, n):
     """std::max_element with PassRouteScoreComp (lhs.score < rhs.score): the first route of the highest score."""
     best = 0
@@ -655,7 +655,7 @@ def _max_route(routes, n):
     return best
 
 
-@njit(cache=True)
+@alloc_kernel
 def get_best_pass(f, k):
     """Force_Pass::get_best_pass: (found, receive x, receive y, first speed, receiver slot) of the best route.
 
@@ -669,7 +669,7 @@ def get_best_pass(f, k):
     return True, routes[b, R_X], routes[b, R_Y], routes[b, R_SPEED], int(routes[b, R_RECEIVER])
 
 
-@njit(cache=True)
+@alloc_kernel
 def get_pass_to_player(f, k, receiver_slot):
     """Force_Pass::get_pass_to_player: the best route to ``receiver_slot`` (forced direct pass if none).
 
@@ -688,7 +688,7 @@ def get_pass_to_player(f, k, receiver_slot):
     return True, routes[b, R_X], routes[b, R_Y], routes[b, R_SPEED]
 
 
-@njit(cache=True)
+@kernel
 def force_pass_execute(f, k):
     """Force_Pass::execute in PlayOn: Body_SmartKick(best route's point, speed, speed * 0.96, 3).
 
@@ -703,7 +703,7 @@ def force_pass_execute(f, k):
     return smart_kick(f, k, tx, ty, speed, speed * KICK_THR_RATE, KICK_MAX_STEP)
 
 
-@njit(cache=True)
+@kernel
 def do_pass_to(f, k, receiver_slot):
     """Agent::doPassTo (LARG/HFO src/agent.cpp): the PASS action.
 

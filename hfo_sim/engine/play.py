@@ -32,7 +32,6 @@ trial's first cycles: attackers send no command in cycles 0 and 1 of a trial
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.basic_move import bhv_basic_move
@@ -40,6 +39,7 @@ from hfo_sim.engine.dribble import do_dribble
 from hfo_sim.engine.frame import copy_back, mirror_into
 from hfo_sim.engine.goalie import goalie_act
 from hfo_sim.engine.intercept import update_last_kicker
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
 from hfo_sim.engine.passing import do_pass_to
@@ -61,7 +61,7 @@ NOOP = 5
 STARTUP_NOOP_CYCLES = 2       # HFOEnvironment::step's NOOPs after a terminal status that reach the next trial
 
 
-@njit(cache=True)
+@kernel
 def pass_receiver(f, k, far):
     """The nearest (far=False) or farthest teammate of attacker k by distance from k, -1 if none.
 
@@ -82,7 +82,7 @@ def pass_receiver(f, k, far):
     return best
 
 
-@njit(cache=True)
+@kernel
 def attacker_act(f, k, action):
     """Agent::actionImpl of HFO for attacker k and a high-level action; returns the action's status."""
     f.pl[k].action = action
@@ -102,7 +102,7 @@ def attacker_act(f, k, action):
     return ok
 
 
-@njit(cache=True)
+@kernel
 def update_world_models(f, m):
     """Every agent's per-cycle world-model update; the defense's on the mirrored field ``m``, refreshed here."""
     vision_sense(f)
@@ -118,7 +118,7 @@ def update_world_models(f, m):
             update_last_kicker(m, k)
 
 
-@njit(cache=True)
+@kernel
 def defense_act(f, m):
     """The defense's commands: the goalie's RoleGoalie on the mirrored field, copied back into ``f``."""
     for k in range(f.pl.shape[0]):
@@ -129,7 +129,7 @@ def defense_act(f, m):
             copy_back(m, f, k)
 
 
-@njit(cache=True)
+@kernel
 def attacker_action(f, k, requested):
     """The action attacker k plays this cycle: NOOP at a trial's start, ``requested`` when it can kick, else MOVE."""
     if f.game.time < STARTUP_NOOP_CYCLES:
@@ -139,7 +139,7 @@ def attacker_action(f, k, requested):
     return MOVE
 
 
-@njit(cache=True)
+@kernel
 def play_cycle(f, m, requested):
     """One cycle: world models, every player's command, the server. ``requested[k]``: attacker k's ball action."""
     update_world_models(f, m)
@@ -150,7 +150,7 @@ def play_cycle(f, m, requested):
     server_cycle(f)
 
 
-@njit(cache=True)
+@kernel
 def deciders(f, out):
     """Fill ``out`` with the attackers that decide this cycle (they can kick, past the startup NOOPs); count."""
     n = 0
@@ -163,7 +163,7 @@ def deciders(f, out):
     return n
 
 
-@njit(cache=True)
+@alloc_kernel
 def run_fields_to_decision(fields, mirrors, which, requested, max_cycles, dec_out):
     """Play each field ``b = which[j]`` to its next decision: one cycle with ``requested[j]``, then MOVE cycles.
 
@@ -200,7 +200,7 @@ KICK_MAX_STEP = 3         # HFO's KICK_TO: Body_SmartKick(point, speed, speed * 
 KICK_SPEED_THR = 0.99
 
 
-@njit(cache=True)
+@kernel
 def play_attackers(f, m, requested):
     """The world models and the attackers' commands of a cycle (the defense is chosen elsewhere)."""
     update_world_models(f, m)
@@ -208,7 +208,7 @@ def play_attackers(f, m, requested):
         attacker_act(f, k, attacker_action(f, k, requested[k]))
 
 
-@njit(cache=True)
+@kernel
 def keeper_command(f, m, k, kind, a, b, c):
     """Carry out a Python keeper's command for slot k as HFO's low-level actions would (on the mirrored field).
 

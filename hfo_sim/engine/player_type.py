@@ -11,22 +11,21 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
+from hfo_sim.engine.jit import kernel
 
 _DDT = P.DASH_DISTANCE_TABLE
 _N_DDT = len(P.DASH_DISTANCE_TABLE)
 
 
-@njit(cache=True)
+@kernel
 def kick_rate(ball_dist, dir_diff):
     """PlayerType::kickRate: the kick power rate for a ball ``ball_dist`` m away (centres) at ``dir_diff`` deg."""
     return P.KICK_POWER_RATE * (1.0 - 0.25 * abs(dir_diff) / 180.0
                                 - 0.25 * (ball_dist - P.BALL_SIZE - P.PLAYER_SIZE) / P.KICKABLE_MARGIN)
 
 
-@njit(cache=True)
+@kernel
 def cycles_to_reach_distance(dash_dist):
     """PlayerType::cyclesToReachDistance: full-power dashes from rest needed to cover ``dash_dist`` m."""
     if dash_dist <= 0.001:
@@ -47,25 +46,25 @@ def cycles_to_reach_distance(dash_dist):
     return _N_DDT + int(math.ceil(rest / P.REAL_SPEED_MAX))
 
 
-@njit(cache=True)
+@kernel
 def effective_turn(moment, speed):
     """PlayerType::effectiveTurn: the body turn (deg) a turn command of ``moment`` gives at ``speed``."""
     return moment / (1.0 + P.INERTIA_MOMENT * speed)
 
 
-@njit(cache=True)
+@kernel
 def dash_rate(effort):
     """PlayerType::dashRate: acceleration per unit of dash power."""
     return effort * P.DASH_POWER_RATE
 
 
-@njit(cache=True)
+@kernel
 def discretize_dash_angle(direction):
     """ServerParam::discretizeDashAngle: the dash direction rounded to multiples of 45 degrees."""
     return P.DASH_ANGLE_STEP * round(direction / P.DASH_ANGLE_STEP)
 
 
-@njit(cache=True)
+@kernel
 def dash_dir_rate(direction):
     """ServerParam::dashDirRate: power rate of a dash ``direction`` deg off the body (1 ahead, 0.4 sideways, 0.6 back)."""
     d = direction
@@ -81,40 +80,40 @@ def dash_dir_rate(direction):
     return min(max(1.0e-5, r), 1.0)
 
 
-@njit(cache=True)
+@kernel
 def final_speed(dash_power, effort):
     """PlayerType::finalSpeed: the speed repeated dashes of ``dash_power`` converge to."""
     return min(P.AGENT_PLAYER_SPEED_MAX, abs(dash_power) * P.DASH_POWER_RATE * effort / (1.0 - P.PLAYER_DECAY))
 
 
-@njit(cache=True)
+@kernel
 def dash_power_to_keep_max_speed(effort):
     """PlayerType::getDashPowerToKeepMaxSpeed."""
     required = P.AGENT_PLAYER_SPEED_MAX * (1.0 - P.PLAYER_DECAY) / (effort * P.DASH_POWER_RATE)
     return min(required, P.MAX_DASH_POWER)
 
 
-@njit(cache=True)
+@kernel
 def dash_power_to_keep_speed(speed, effort):
     """PlayerType::getDashPowerToKeepSpeed (not normalised)."""
     return speed * (1.0 - P.PLAYER_DECAY) / (P.DASH_POWER_RATE * effort)
 
 
-@njit(cache=True)
+@kernel
 def player_inertia_point(x, y, vx, vy, n_step):
     """PlayerType::inertiaPoint: where a coasting player is after n_step cycles."""
     k = (1.0 - P.PLAYER_DECAY ** n_step) / (1.0 - P.PLAYER_DECAY)
     return x + vx * k, y + vy * k
 
 
-@njit(cache=True)
+@kernel
 def player_inertia_final_point(x, y, vx, vy):
     """PlayerType::inertiaFinalPoint."""
     k = 1.0 / (1.0 - P.PLAYER_DECAY)
     return x + vx * k, y + vy * k
 
 
-@njit(cache=True)
+@kernel
 def normalize_accel(vx, vy, accel_angle, accel_mag):
     """PlayerType::normalizeAccel: the dash acceleration magnitude that keeps the speed within player_speed_max.
 
@@ -133,7 +132,7 @@ def normalize_accel(vx, vy, accel_angle, accel_mag):
     return accel_mag, False
 
 
-@njit(cache=True)
+@kernel
 def cycles_to_reach_max_speed(dash_power):
     """PlayerType::cyclesToReachMaxSpeed(dash_power)."""
     accel = abs(dash_power) * P.DASH_POWER_RATE * P.EFFORT_MAX
@@ -144,7 +143,7 @@ def cycles_to_reach_max_speed(dash_power):
     return int(math.ceil(math.log(decn) / math.log(P.PLAYER_DECAY)))
 
 
-@njit(cache=True)
+@kernel
 def catch_probability(dist):
     """PlayerType::getCatchProbability for the default type (no catch-area stretch): 1 within 1.3 m, else 0."""
     return P.CATCH_PROBABILITY if dist <= P.CATCHABLE_AREA else 0.0
@@ -152,7 +151,7 @@ def catch_probability(dist):
 
 # --- StaminaModel (the agent's own prediction of its stamina) -------------------------------------
 
-@njit(cache=True)
+@kernel
 def stamina_simulate_wait(stamina, effort, recovery, capacity):
     """StaminaModel::simulateWait: one cycle of recovery. Returns (stamina, effort, recovery, capacity)."""
     if stamina <= P.RECOVER_DEC_THR * P.STAMINA_MAX:
@@ -171,7 +170,7 @@ def stamina_simulate_wait(stamina, effort, recovery, capacity):
     return stamina, effort, recovery, capacity
 
 
-@njit(cache=True)
+@kernel
 def stamina_simulate_dash(stamina, effort, recovery, capacity, dash_power):
     """StaminaModel::simulateDash: one dash of ``dash_power`` then a cycle of recovery."""
     stamina -= dash_power if dash_power >= 0.0 else dash_power * -2.0
@@ -179,7 +178,7 @@ def stamina_simulate_dash(stamina, effort, recovery, capacity, dash_power):
     return stamina_simulate_wait(stamina, effort, recovery, capacity)
 
 
-@njit(cache=True)
+@kernel
 def safety_dash_power(stamina, capacity, dash_power):
     """StaminaModel::getSafetyDashPower: ``dash_power`` reduced so stamina stays above the recovery threshold."""
     normalized = min(max(dash_power, P.MIN_DASH_POWER), P.MAX_DASH_POWER)
@@ -194,7 +193,7 @@ def safety_dash_power(stamina, capacity, dash_power):
     return result
 
 
-@njit(cache=True)
+@kernel
 def max_dash_cycles_saving_recovery(dash_power, stamina, recovery):
     """PlayerType::getMaxDashCyclesSavingRecovery."""
     available = stamina - P.RECOVER_DEC_THR * P.STAMINA_MAX - 1.0

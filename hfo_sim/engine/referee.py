@@ -22,9 +22,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.state import SIDE_OFFENSE
 
 IN_GAME = 0        # hfo_sim.constants.Status values
@@ -38,7 +37,7 @@ _MOUTH = P.GOAL_HALF_WIDTH + P.GOAL_POST_RADIUS          # 7.07
 _KICKABLE2 = P.KICKABLE_AREA * P.KICKABLE_AREA
 
 
-@njit(cache=True)
+@kernel
 def cross_goal_line(prev_x, prev_y, x, y):
     """Referee::crossGoalLine(RIGHT, prev): the ball went from (prev_x, prev_y) into the goal at x = +52.5."""
     if prev_x == x:
@@ -56,13 +55,13 @@ def cross_goal_line(prev_x, prev_y, x, y):
     return abs(gradient * _GOAL_LINE + offset) <= _MOUTH
 
 
-@njit(cache=True)
+@kernel
 def in_hfo_area(x, y):
     """HFORef::inHFOArea: the attacking half, lines included."""
     return x >= 0.0 and x <= P.PITCH_HALF_LENGTH and abs(y) <= P.PITCH_HALF_WIDTH
 
 
-@njit(cache=True)
+@kernel
 def analyse(f):
     """HFORef::analyse after one cycle: sets ``game.status`` when the trial ends."""
     g = f.game

@@ -8,7 +8,8 @@ so a field plays the same trial alone or among hundreds. ``seed_stream`` expands
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from hfo_sim.engine.jit import kernel
 
 _M1 = np.uint64(0x9E3779B97F4A7C15)
 _M2 = np.uint64(0xBF58476D1CE4E5B9)
@@ -26,12 +27,12 @@ _S64 = np.uint64(64)
 _INV53 = 1.0 / 9007199254740992.0      # 2**-53
 
 
-@njit(cache=True)
+@kernel
 def _rotl(x, k):
     return (x << k) | (x >> (_S64 - k))
 
 
-@njit(cache=True)
+@kernel
 def seed_stream(state, seed):
     """Fill the 4-word ``state`` from ``seed`` (an int in [0, 2**64)) with splitmix64."""
     z = np.uint64(seed)
@@ -43,7 +44,7 @@ def seed_stream(state, seed):
         state[i] = x ^ (x >> _S31)
 
 
-@njit(cache=True)
+@kernel
 def next_u64(state):
     """The next 64-bit word of the stream."""
     result = _rotl(state[1] * _S5, _S7) * _S9
@@ -57,19 +58,19 @@ def next_u64(state):
     return result
 
 
-@njit(cache=True)
+@kernel
 def uniform(state):
     """A float uniform in [0, 1), 53 random bits."""
     return float(next_u64(state) >> _S11) * _INV53
 
 
-@njit(cache=True)
+@kernel
 def drand(state, lo, hi):
     """rcssserver's drand(lo, hi): uniform in [lo, hi)."""
     return lo + (hi - lo) * uniform(state)
 
 
-@njit(cache=True)
+@kernel
 def randint(state, n):
     """An int uniform in [0, n) (n >= 1)."""
     return int(uniform(state) * n) % n

@@ -33,10 +33,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import DEG2RAD, EPS, RAD2DEG, normalize_angle, rotate
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.referee import analyse
 from hfo_sim.engine.rng import drand
 from hfo_sim.engine.state import CMD_CATCH, CMD_DASH, CMD_KICK, CMD_NONE, CMD_TACKLE, CMD_TURN
@@ -47,7 +46,7 @@ _TWO_PI = 2.0 * math.pi
 
 # --------------------------------------------------------------------------- commands
 
-@njit(cache=True)
+@kernel
 def _dash(f, k, power, direction):
     """Player::dash(power, dir): push the body's acceleration; stamina pays for it."""
     p = f.pl[k]
@@ -73,7 +72,7 @@ def _dash(f, k, power, direction):
     p.ay += eff * math.sin(a)
 
 
-@njit(cache=True)
+@kernel
 def _turn(f, k, moment):
     """Player::turn(moment): the body turns by moment / (1 + 5 * speed), times 1 + U(-0.1, 0.1) with noise."""
     p = f.pl[k]
@@ -84,7 +83,7 @@ def _turn(f, k, moment):
     p.body = normalize_angle(p.body + scale * moment / (1.0 + P.INERTIA_MOMENT * speed))
 
 
-@njit(cache=True)
+@kernel
 def _kick(f, k, power, direction):
     """Player::kick(power, dir): push the ball, weaker when it lies off the body's direction or far."""
     p = f.pl[k]
@@ -119,7 +118,7 @@ def _kick(f, k, power, direction):
     f.game.kicks += 1
 
 
-@njit(cache=True)
+@kernel
 def _catch(f, k, direction):
     """Player::goalieCatch(dir): a goalie catches a ball in the 1.2 x 1.0 m area ahead in ``dir``.
 
@@ -154,7 +153,7 @@ def _catch(f, k, direction):
     collisions(f)                               # Stadium::ballCaught
 
 
-@njit(cache=True)
+@kernel
 def _tackle(f, k, power_or_angle, foul):
     """rcssserver Player::tackle(power_or_angle, foul) (src/player.cpp), the version >= 12 model, PlayOn.
 
@@ -222,7 +221,7 @@ def _tackle(f, k, power_or_angle, foul):
     return True
 
 
-@njit(cache=True)
+@kernel
 def apply_commands(f):
     """Carry out every enabled player's body command for this cycle, in slot order, then clear it."""
     for k in range(f.pl.shape[0]):
@@ -249,7 +248,7 @@ def apply_commands(f):
 
 # --------------------------------------------------------------------------- motion
 
-@njit(cache=True)
+@kernel
 def _nearest_post(x, y, size):
     """object.cpp nearestPost: the centre of the goal post nearest (x, y) and the collision radius."""
     px = P.POST_X if x > 0.0 else -P.POST_X
@@ -257,7 +256,7 @@ def _nearest_post(x, y, size):
     return px, py, P.GOAL_POST_RADIUS + size
 
 
-@njit(cache=True)
+@kernel
 def _between(x, y, bx, by, ex, ey):
     """PVector::between: (x, y) inside the box spanned by begin and end."""
     if bx > ex:
@@ -270,7 +269,7 @@ def _between(x, y, bx, by, ex, ey):
     return False
 
 
-@njit(cache=True)
+@kernel
 def _intersect(bx, by, ex, ey, cx, cy, r):
     """object.cpp intersect(): first point where the segment begin->end enters the circle (cx, cy, r).
 
@@ -322,7 +321,7 @@ def _intersect(bx, by, ex, ey, cx, cy, r):
     return True, ix + cx, iy + cy
 
 
-@njit(cache=True)
+@kernel
 def _inc(f, obj, size, decay, randp, max_accel, max_speed):
     """MPObject::_inc for the ball (``obj`` = f.ball) or a player record: accelerate, noise, posts, move, decay.
 
@@ -435,7 +434,7 @@ def _inc(f, obj, size, decay, randp, max_accel, max_speed):
     return hit_post
 
 
-@njit(cache=True)
+@kernel
 def _separate(ax_, ay_, asize, bx_, by_, bsize, rng):
     """Stadium::calcCollisionPos: positions of two overlapping bodies put apart around their midpoint."""
     mx = (ax_ + bx_) * 0.5
@@ -481,7 +480,7 @@ def _separate(ax_, ay_, asize, bx_, by_, bsize, rng):
     return pax, pay, pbx, pby
 
 
-@njit(cache=True)
+@kernel
 def collisions(f):
     """Stadium::collisions: separate every overlapping pair (ball-player, player-player), up to 10 passes.
 
@@ -557,7 +556,7 @@ def collisions(f):
             p.collided = False
 
 
-@njit(cache=True)
+@kernel
 def move_objects(f):
     """Stadium::incMovableObjects: every object's _inc, then the collisions."""
     g = f.game
@@ -573,7 +572,7 @@ def move_objects(f):
     collisions(f)
 
 
-@njit(cache=True)
+@kernel
 def update_stamina(f):
     """Player::updateStamina and updateCapacity (the catch ban counts down) for every enabled player."""
     for k in range(f.pl.shape[0]):
@@ -608,7 +607,7 @@ def update_stamina(f):
             p.catch_ban -= 1
 
 
-@njit(cache=True)
+@kernel
 def recover_all(p):
     """Player::recoverAll: full stamina, recovery and effort (HFO does this at every trial reset)."""
     p.stamina = P.STAMINA_MAX
@@ -617,7 +616,7 @@ def recover_all(p):
     p.capacity = P.STAMINA_CAPACITY
 
 
-@njit(cache=True)
+@kernel
 def server_cycle(f):
     """One cycle after the commands were chosen: carry them out, move, referee, stamina (Stadium::step)."""
     apply_commands(f)

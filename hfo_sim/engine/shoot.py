@@ -58,13 +58,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.field_analyzer import estimate_min_reach_cycle, predict_player_turn_cycle
 from hfo_sim.engine.geom import (angle_diff, atan2_deg, bound, calc_length_geom_series, dist,
                                  inertia_n_step_point, polar)
 from hfo_sim.engine.intercept import self_reach_cycle
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.player_type import cycles_to_reach_distance, player_inertia_point
@@ -125,14 +125,14 @@ def new_course_buffer():
     return np.zeros((MAX_COURSES, N_COURSE_FIELDS))
 
 
-@njit(cache=True)
+@kernel
 def _in_their_penalty_area(x, y):
     """Rect2D::contains of ShootGenerator's penalty_area (top-left (36, -20.16), size 16.5 x 40.32)."""
     return (_THEIR_PENALTY_AREA_LINE_X <= x <= _THEIR_PENALTY_AREA_LINE_X + P.PENALTY_AREA_LENGTH
             and -P.PENALTY_AREA_HALF_WIDTH <= y <= P.PENALTY_AREA_HALF_WIDTH)
 
 
-@njit(cache=True)
+@kernel
 def maybe_goalie_catch(f, k, g, fbx, fby, courses, i):
     """ShootGenerator::maybeGoalieCatch: whether goalie slot g catches course i; may clear its goalie_never flag.
 
@@ -188,7 +188,7 @@ def maybe_goalie_catch(f, k, g, fbx, fby, courses, i):
     return False
 
 
-@njit(cache=True)
+@kernel
 def opponent_can_reach(f, k, o, fbx, fby, courses, i):
     """ShootGenerator::opponentCanReach: whether field opponent o reaches course i; may clear its opp_never flag.
 
@@ -238,7 +238,7 @@ def opponent_can_reach(f, k, o, fbx, fby, courses, i):
     return False
 
 
-@njit(cache=True)
+@kernel
 def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball_move_dist,
                  courses, n, opp_slots, n_opp):
     """ShootGenerator::createShoot(wm, target, speed, angle, dist): build course n and keep it if safe.
@@ -288,7 +288,7 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
     return True
 
 
-@njit(cache=True)
+@kernel
 def create_shoot_target(f, k, fbx, fby, tx, ty, courses, n, opp_slots, n_opp):
     """ShootGenerator::createShoot(wm, target): try first speeds for one target; returns the new course count.
 
@@ -324,7 +324,7 @@ def create_shoot_target(f, k, fbx, fby, tx, ty, courses, n, opp_slots, n_opp):
     return n
 
 
-@njit(cache=True)
+@kernel
 def evaluate_courses(f, k, fbx, fby, courses, n):
     """ShootGenerator::evaluateCourses: score = (1 + 50 one-kick + 100 goalie never + 100 opponents never)
     * goalie_rate * y_rate.
@@ -362,7 +362,7 @@ def evaluate_courses(f, k, fbx, fby, courses, n):
         courses[i, C_SCORE] = score
 
 
-@njit(cache=True)
+@kernel
 def best_course(courses, n):
     """std::min_element with ShootGenerator::ScoreCmp (lhs.score > rhs.score): the first course of the highest score; -1 if none."""
     if n <= 0:
@@ -374,7 +374,7 @@ def best_course(courses, n):
     return best
 
 
-@njit(cache=True)
+@alloc_kernel
 def shoot_courses(f, k, consider_shot_distance, courses):
     """ShootGenerator::generate + courses(wm, consider_shot_distance): fill ``courses``, return their number.
 
@@ -424,7 +424,7 @@ def shoot_courses(f, k, consider_shot_distance, courses):
     return n
 
 
-@njit(cache=True)
+@alloc_kernel
 def do_smart_kick(f, k):
     """Agent::doSmartKick (LARG/HFO src/agent.cpp): the SHOOT action.
 

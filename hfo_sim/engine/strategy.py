@@ -52,12 +52,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine.formation import (FORMATION_DEFENSE, FORMATION_NORMAL, FORMATION_OFFENSE,
                                       formation_position)
 from hfo_sim.engine.geom import bound, inertia_n_step_point
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.world import ball_dist_from, is_kickable, is_opponent, is_teammate, opponent_goalie
 
 # --------------------------------------------------------------------------- constants of the source
@@ -111,7 +110,7 @@ THEIR_PENALTY_LINE_X = P.PENALTY_AREA_X    # theirPenaltyAreaLineX() = 36
 
 # --------------------------------------------------------------------------- world model
 
-@njit(cache=True)
+@kernel
 def nearest_to_ball(f, k, opponents):
     """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none."""
     best = -1
@@ -125,7 +124,7 @@ def nearest_to_ball(f, k, opponents):
     return best
 
 
-@njit(cache=True)
+@kernel
 def exist_kickable_teammate(f, k):
     """WorldModel::existKickableTeammate (check_player_kickable, world_model.cpp).
 
@@ -141,7 +140,7 @@ def exist_kickable_teammate(f, k):
     return d < P.KICKABLE_AREA
 
 
-@njit(cache=True)
+@kernel
 def exist_kickable_opponent(f, k):
     """WorldModel::existKickableOpponent (check_player_kickable): the opponent nearest the ball only.
 
@@ -160,7 +159,7 @@ def exist_kickable_opponent(f, k):
     return d < P.KICKABLE_AREA + buf
 
 
-@njit(cache=True)
+@kernel
 def wm_ball_velocity(f, k):
     """The ball velocity in k's world model: zero when an opponent can kick it and k cannot.
 
@@ -175,14 +174,14 @@ def wm_ball_velocity(f, k):
     return f.ball.vx, f.ball.vy
 
 
-@njit(cache=True)
+@kernel
 def wm_ball_inertia_point(f, k, n_step):
     """BallObject::inertiaPoint(n_step) with k's believed ball velocity (:func:`wm_ball_velocity`)."""
     vx, vy = wm_ball_velocity(f, k)
     return inertia_n_step_point(f.ball.x, f.ball.y, vx, vy, n_step, P.BALL_DECAY)
 
 
-@njit(cache=True)
+@kernel
 def _smooth_line(new_line, old_line, n_players, toward_goal):
     """The 'consider old line' step of updateOurDefenseLine (``toward_goal``) / updateTheirDefenseLine.
 
@@ -205,7 +204,7 @@ def _smooth_line(new_line, old_line, n_players, toward_goal):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_our_defense_line(f, k):
     """WorldModel::updateOurDefenseLine for player k; stores and returns ourDefenseLineX.
 
@@ -240,7 +239,7 @@ def update_our_defense_line(f, k):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_their_defense_line(f, k):
     """WorldModel::updateTheirDefenseLine + updateOffsideLine (PlayOn) for player k; stores and returns offsideLineX.
 
@@ -289,7 +288,7 @@ def update_their_defense_line(f, k):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_lines(f, k):
     """The line updates of WorldModel::updateJustBeforeDecision for player k, once per cycle before its decision.
 
@@ -302,7 +301,7 @@ def update_lines(f, k):
 
 # --------------------------------------------------------------------------- Strategy
 
-@njit(cache=True)
+@kernel
 def update_situation(self_min, mate_min, opp_min):
     """Strategy::updateSituation in PlayOn: SITUATION_DEFENSE / OFFENSE / NORMAL from the reach cycles."""
     our_min = min(self_min, mate_min)
@@ -313,7 +312,7 @@ def update_situation(self_min, mate_min, opp_min):
     return SITUATION_NORMAL
 
 
-@njit(cache=True)
+@kernel
 def playon_formation(situation):
     """Strategy::getFormation in PlayOn: the formation id (hfo_sim.engine.formation FORMATION_*) of a situation."""
     if situation == SITUATION_DEFENSE:
@@ -323,13 +322,13 @@ def playon_formation(situation):
     return FORMATION_NORMAL
 
 
-@njit(cache=True)
+@kernel
 def strategy_ball_step(self_min, mate_min, opp_min):
     """Strategy::updatePosition (PlayOn): ball_step = min(1000, teammateReachCycle, opponentReachCycle, selfReachCycle)."""
     return min(min(min(BALL_STEP_MAX, mate_min), opp_min), self_min)
 
 
-@njit(cache=True)
+@kernel
 def strategy_ball_point(f, k, self_min, mate_min, opp_min):
     """Strategy::updatePosition: the ball point the formation is read at, wm.ball().inertiaPoint(ball_step).
 
@@ -341,7 +340,7 @@ def strategy_ball_point(f, k, self_min, mate_min, opp_min):
     return wm_ball_inertia_point(f, k, strategy_ball_step(self_min, mate_min, opp_min))
 
 
-@njit(cache=True)
+@kernel
 def strategy_max_x(f, k, mate_min):
     """Strategy::updatePosition's offside cap (use_offside is on in HFO): home x is at most this.
 
@@ -356,7 +355,7 @@ def strategy_max_x(f, k, mate_min):
     return max_x - OFFSIDE_BUFFER
 
 
-@njit(cache=True)
+@kernel
 def strategy_position(f, k, fid, ball_x, ball_y, max_x):
     """Strategy::getPosition(self unum) after updatePosition: the home position of player k.
 
@@ -369,7 +368,7 @@ def strategy_position(f, k, fid, ball_x, ball_y, max_x):
     return x, y
 
 
-@njit(cache=True)
+@kernel
 def strategy_home_position(f, k, self_min, mate_min, opp_min):
     """Strategy::update then getPosition(unum) in PlayOn: (x, y, formation id) for player k.
 
@@ -381,7 +380,7 @@ def strategy_home_position(f, k, self_min, mate_min, opp_min):
     return x, y, fid
 
 
-@njit(cache=True)
+@kernel
 def get_normal_dash_power(f, k, self_min, mate_min, opp_min):
     """Strategy::get_normal_dash_power (HFO src/strategy.cpp): the dash power of Bhv_BasicMove for player k.
 

@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
-from numba import njit
 
 from hfo_sim.engine import params as P
+from hfo_sim.engine.jit import alloc_kernel
 from hfo_sim.engine.referee import IN_GAME
 from hfo_sim.engine.rng import drand, randint
 from hfo_sim.engine.server import recover_all
 from hfo_sim.engine.state import CATCH_TIME_NEVER, CMD_NONE, SIDE_OFFENSE
 
 
-@njit(cache=True)
+@alloc_kernel
 def reset_field(f):
     """HFORef::resetField: place the ball and players for a new trial from the field's random stream.
 

@@ -61,11 +61,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import atan2_deg, is_left_of, normalize_angle
 from hfo_sim.engine.intercept import fastest_opponent, update_intercept
+from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.player_type import dash_dir_rate, dash_rate, effective_turn
 from hfo_sim.engine.shoot import C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
 from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN,
@@ -86,7 +86,7 @@ INVALID_ANGLE = -360.0
 
 # --------------------------------------------------------------------------- server side
 
-@njit(cache=True)
+@kernel
 def view_angle(width):
     """The view cone (deg) of a view width without synch_see (librcsc ViewWidth::width, rcssserver change_view)."""
     if width == NARROW:
@@ -96,7 +96,7 @@ def view_angle(width):
     return 2.0 * P.VISIBLE_ANGLE
 
 
-@njit(cache=True)
+@kernel
 def send_interval(width):
     """rcssserver Player::change_view without synch_see: a see every 2, 4 or 8 sendVisuals calls."""
     if width == NARROW:
@@ -106,13 +106,13 @@ def send_interval(width):
     return 8
 
 
-@njit(cache=True)
+@kernel
 def pre_think_calls(server_time):
     """sendVisuals calls between a cycle's start and the agents' think (SyncTimer::run): 2, 2, 1 by phase."""
     return 1 if server_time % 3 == 2 else 2
 
 
-@njit(cache=True)
+@kernel
 def visual_call(p):
     """VisualSenderPlayerV1::sendVisual: count the call; True when it sends a see."""
     p.see_calls += 1
@@ -124,13 +124,13 @@ def visual_call(p):
 
 # --------------------------------------------------------------------------- the counts
 
-@njit(cache=True)
+@kernel
 def dir_index(angle):
     """The slot of a direction in WorldModel::dirCount (out of range -> 0, as the source)."""
     return _slot(normalize_angle(angle))
 
 
-@njit(cache=True)
+@kernel
 def _slot(angle):
     """dir_index of an angle already normalised to [-180, 180]."""
     idx = int((angle - 0.5 + 180.0) / DIR_STEP)
@@ -139,13 +139,13 @@ def _slot(angle):
     return idx
 
 
-@njit(cache=True)
+@kernel
 def dir_range_count(f, k, angle, width):
     """WorldModel::dirRangeCount(angle, width) -> (max_count, sum_count, ave_count) of k's directions."""
     return _range_count(f.pl[k].dir_count, angle, width)
 
 
-@njit(cache=True)
+@kernel
 def _range_count(counts, angle, width):
     """dirRangeCount on one agent's count array."""
     a = normalize_angle(angle - width * 0.5 if width > DIR_STEP else angle)
@@ -164,13 +164,13 @@ def _range_count(counts, angle, width):
     return most, total, total // n
 
 
-@njit(cache=True)
+@kernel
 def _left_of(a, b):
     """AngleDeg::isLeftOf on normalised angles."""
     return is_left_of(normalize_angle(a), normalize_angle(b))
 
 
-@njit(cache=True)
+@kernel
 def update_dir_count(f, k, face, width):
     """WorldModel::updateDirCount: zero the directions inside the cone ``face`` +- ``width`` / 2, less a buffer.
 
@@ -196,7 +196,7 @@ def update_dir_count(f, k, face, width):
         d = normalize_angle(d + DIR_STEP)
 
 
-@njit(cache=True)
+@kernel
 def vision_sense(f):
     """The start of a cycle for every attacker: counts +1 (max 10), then the see messages before the decision."""
     pre = pre_think_calls(f.game.server_time)
@@ -218,7 +218,7 @@ def vision_sense(f):
                 p.seen_now = True
 
 
-@njit(cache=True)
+@kernel
 def set_default_actions(p):
     """Agent::actionImpl before the action: View_Tactical and Neck_TurnToBallOrScan (the ball is always valid)."""
     p.view_act = VA_TACTICAL
@@ -228,7 +228,7 @@ def set_default_actions(p):
 
 # --------------------------------------------------------------------------- the queued command
 
-@njit(cache=True)
+@kernel
 def queued_next_self_pos(f, k):
     """ActionEffector::queuedNextSelfPos: position + velocity (+ this cycle's dash, speed capped)."""
     p = f.pl[k]
@@ -246,7 +246,7 @@ def queued_next_self_pos(f, k):
     return p.x + vx, p.y + vy
 
 
-@njit(cache=True)
+@kernel
 def queued_next_self_body(f, k):
     """ActionEffector::queuedNextSelfBody: body + this cycle's turn after inertia."""
     p = f.pl[k]
@@ -255,7 +255,7 @@ def queued_next_self_body(f, k):
     return p.body
 
 
-@njit(cache=True)
+@kernel
 def queued_next_ball_pos(f, k):
     """ActionEffector::queuedNextBallPos: ball + k's believed velocity (+ this cycle's kick)."""
     p = f.pl[k]
@@ -270,7 +270,7 @@ def queued_next_ball_pos(f, k):
 
 # --------------------------------------------------------------------------- view actions
 
-@njit(cache=True)
+@kernel
 def view_tactical(f, k, nx, ny, nb, bx, by):
     """View_Tactical::doDefault for a field player (HFO src/view_tactical.cpp): the width it asks for."""
     update_intercept(f, k)
@@ -296,7 +296,7 @@ def view_tactical(f, k, nx, ny, nb, bx, by):
     return NARROW                      # View_Synch -> doTimerSynchView: server synch mode -> narrow
 
 
-@njit(cache=True)
+@kernel
 def view_width_of(f, k, act, current, nx, ny, nb, bx, by):
     """The width a view action leaves queued (``current`` if it asks for none)."""
     if act == VA_TACTICAL:
@@ -312,13 +312,13 @@ def view_width_of(f, k, act, current, nx, ny, nb, bx, by):
 
 # --------------------------------------------------------------------------- neck actions
 
-@njit(cache=True)
+@kernel
 def _in_rect(x, y, x0, x1, y0, y1):
     """Rect2D::contains (edges included)."""
     return x0 <= x <= x1 and y0 <= y <= y1
 
 
-@njit(cache=True)
+@kernel
 def _on_pitch(x, y, margin):
     g = GOALIE_RECT
     return (_in_rect(x, y, -P.PITCH_HALF_LENGTH - margin, P.PITCH_HALF_LENGTH + margin,
@@ -326,7 +326,7 @@ def _on_pitch(x, y, margin):
             or _in_rect(x, y, g[0], g[1], g[2], g[3]))
 
 
-@njit(cache=True)
+@alloc_kernel
 def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     """Neck_ScanField::calcAngleDefault: the face direction whose window of counts sums highest.
 
@@ -384,7 +384,7 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     return sol
 
 
-@njit(cache=True)
+@kernel
 def scan_angle_wide_edge(f, k, w):
     """Neck_ScanField::calcAngleForWidePitchEdge (wide view only): look back at the field from near its edges.
 
@@ -408,7 +408,7 @@ def scan_angle_wide_edge(f, k, w):
     return target
 
 
-@njit(cache=True)
+@kernel
 def scan_field(f, k, w, nx, ny, nb):
     """Neck_ScanField::execute -> the neck moment (deg) it sends."""
     p = f.pl[k]
@@ -421,7 +421,7 @@ def scan_field(f, k, w, nx, ny, nb):
     return normalize_angle(angle - nb - p.neck)
 
 
-@njit(cache=True)
+@kernel
 def turn_to_point(f, k, w, nx, ny, nb, tx, ty):
     """Neck_TurnToPoint: face the point if the neck can (5 deg inside the reach), else scan."""
     rel = normalize_angle(atan2_deg(ty - ny, tx - nx) - nb)
@@ -430,7 +430,7 @@ def turn_to_point(f, k, w, nx, ny, nb, tx, ty):
     return scan_field(f, k, w, nx, ny, nb)
 
 
-@njit(cache=True)
+@kernel
 def turn_to_ball(f, k, w, nx, ny, nb, bx, by):
     """Neck_TurnToBall (librcsc basic_actions.cpp): keep the ball in view, toward the less recently seen side.
 
@@ -463,7 +463,7 @@ def turn_to_ball(f, k, w, nx, ny, nb, bx, by):
     return normalize_angle(right - p.neck)
 
 
-@njit(cache=True)
+@kernel
 def ball_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     """Neck_TurnToBallOrScan(count_thr): scan when the ball's posCount (0 under fullstate) <= count_thr, or it is
     within 2.8 m, or the neck cannot bring it into view; else Neck_TurnToBall."""
@@ -476,7 +476,7 @@ def ball_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     return turn_to_ball(f, k, w, nx, ny, nb, bx, by)
 
 
-@njit(cache=True)
+@kernel
 def _bisect(left, right):
     """AngleDeg::bisect(left, right)."""
     result = normalize_angle(left + normalize_angle(right - left) * 0.5)
@@ -485,7 +485,7 @@ def _bisect(left, right):
     return normalize_angle(result + 180.0)
 
 
-@njit(cache=True)
+@kernel
 def goalie_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     """Neck_TurnToGoalieOrScan(count_thr) (librcsc): under fullstate (posCount 0) it looks at the goalie only for count_thr -1."""
     g = opponent_goalie(f, k)
@@ -511,7 +511,7 @@ def goalie_or_scan(f, k, w, nx, ny, nb, bx, by, count_thr):
     return turn_to_point(f, k, w, nx, ny, nb, gx, gy)
 
 
-@njit(cache=True)
+@kernel
 def ball_and_player(f, k, w, nx, ny, nb, bx, by, j):
     """Neck_TurnToBallAndPlayer(player j): both in view if the neck can, else the one it can, else scan."""
     q = f.pl[j]
@@ -532,7 +532,7 @@ def ball_and_player(f, k, w, nx, ny, nb, bx, by, j):
     return normalize_angle(target - nb - f.pl[k].neck)
 
 
-@njit(cache=True)
+@kernel
 def can_see_with_turn_neck(f, k, w, nx, ny, nb, tx, ty, angle_buf):
     """ActionEffector::queuedNextCanSeeWithTurnNeck: a see next cycle, and the point within the neck's reach."""
     p = f.pl[k]
@@ -546,7 +546,7 @@ def can_see_with_turn_neck(f, k, w, nx, ny, nb, tx, ty, angle_buf):
     return P.MIN_NECK_ANGLE - half <= target <= P.MAX_NECK_ANGLE + half
 
 
-@njit(cache=True)
+@alloc_kernel
 def offensive_intercept_neck(f, k, w, nx, ny, nb, bx, by):
     """Neck_OffensiveInterceptNeck::execute (HFO) -> (turns, neck moment, view width left queued).
 
@@ -635,7 +635,7 @@ def offensive_intercept_neck(f, k, w, nx, ny, nb, bx, by):
     return True, scan_field(f, k, w, nx, ny, nb), w
 
 
-@njit(cache=True)
+@kernel
 def neck_moment(f, k, w, nx, ny, nb, bx, by):
     """Run k's neck action for this cycle -> (turns, moment, view width left queued)."""
     p = f.pl[k]
@@ -660,7 +660,7 @@ def neck_moment(f, k, w, nx, ny, nb, bx, by):
     return False, 0.0, w
 
 
-@njit(cache=True)
+@kernel
 def turned_neck(neck, moment):
     """ActionEffector::setTurnNeck then rcssserver Player::turn_neck: the neck angle after a turn_neck.
 
@@ -678,7 +678,7 @@ def turned_neck(neck, moment):
     return min(max(neck + m, P.MIN_NECK_ANGLE), P.MAX_NECK_ANGLE)
 
 
-@njit(cache=True)
+@kernel
 def vision_act(f, k):
     """After k's body command: its view and neck actions, then the see after the decision.
 

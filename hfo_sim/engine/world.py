@@ -16,10 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import RAD2DEG, atan2_deg, normalize_angle
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.player_type import dash_dir_rate, kick_rate, normalize_accel
 from hfo_sim.engine.state import CMD_CATCH, CMD_DASH, CMD_KICK, CMD_TURN
 
@@ -28,27 +27,27 @@ _CATCH_DIAGONAL = math.atan2(0.5 * P.CATCH_AREA_WIDTH, P.CATCH_AREA_LENGTH) * RA
 
 # --------------------------------------------------------------------------- queries
 
-@njit(cache=True)
+@kernel
 def ball_dist_from(f, k):
     """Distance (m) from player k to the ball, centre to centre (WorldModel ball().distFromSelf())."""
     p = f.pl[k]
     return math.sqrt((f.ball.x - p.x) ** 2 + (f.ball.y - p.y) ** 2)
 
 
-@njit(cache=True)
+@kernel
 def ball_angle_from(f, k):
     """Global direction (deg) from player k to the ball (ball().angleFromSelf())."""
     p = f.pl[k]
     return atan2_deg(f.ball.y - p.y, f.ball.x - p.x)
 
 
-@njit(cache=True)
+@kernel
 def is_kickable(f, k):
     """SelfObject::isKickable under fullstate: the ball within kickable_area - 0.055 = 1.03 m."""
     return ball_dist_from(f, k) <= P.SELF_KICKABLE_AREA
 
 
-@njit(cache=True)
+@kernel
 def self_kick_rate(f, k):
     """SelfObject::kickRate: the kick power rate of player k for the ball where it is (0 when out of reach)."""
     d = ball_dist_from(f, k)
@@ -57,25 +56,25 @@ def self_kick_rate(f, k):
     return kick_rate(d, normalize_angle(ball_angle_from(f, k) - f.pl[k].body))
 
 
-@njit(cache=True)
+@kernel
 def speed_of(p):
     """|velocity| of a player or ball record (m/cycle)."""
     return math.sqrt(p.vx * p.vx + p.vy * p.vy)
 
 
-@njit(cache=True)
+@kernel
 def is_opponent(f, k, j):
     """Whether slot j plays against slot k."""
     return f.pl[j].enabled and f.pl[j].side != f.pl[k].side
 
 
-@njit(cache=True)
+@kernel
 def is_teammate(f, k, j):
     """Whether slot j (not k itself) plays with slot k."""
     return j != k and f.pl[j].enabled and f.pl[j].side == f.pl[k].side
 
 
-@njit(cache=True)
+@kernel
 def opponent_goalie(f, k):
     """Slot of the goalie of k's opponents (WorldModel::getOpponentGoalie), -1 if none."""
     for j in range(f.pl.shape[0]):
@@ -84,7 +83,7 @@ def opponent_goalie(f, k):
     return -1
 
 
-@njit(cache=True)
+@kernel
 def sorted_from(f, k, x, y, opponents, out):
     """Fill ``out`` with the slots of k's opponents (or teammates, not k) sorted by distance from (x, y).
 
@@ -106,7 +105,7 @@ def sorted_from(f, k, x, y, opponents, out):
 
 # --------------------------------------------------------------------------- commands
 
-@njit(cache=True)
+@kernel
 def command_dash(f, k, power, rel_dir):
     """PlayerAgent::doDash(power, dir) through ActionEffector::setDash (normalise, 45-degree steps, conserve)."""
     p = f.pl[k]
@@ -133,7 +132,7 @@ def command_dash(f, k, power, rel_dir):
     p.cmd_b = rel_dir
 
 
-@njit(cache=True)
+@kernel
 def command_turn(f, k, moment):
     """PlayerAgent::doTurn(moment): ask for a body turn of ``moment`` deg after inertia (clipped to what one turn gives)."""
     p = f.pl[k]
@@ -144,7 +143,7 @@ def command_turn(f, k, moment):
     p.cmd_b = 0.0
 
 
-@njit(cache=True)
+@kernel
 def command_kick(f, k, power, rel_dir):
     """PlayerAgent::doKick(power, dir): power clipped to [0, 100], direction relative to the body (deg)."""
     p = f.pl[k]
@@ -154,7 +153,7 @@ def command_kick(f, k, power, rel_dir):
     p.cmd_b = normalize_angle(rel_dir)
 
 
-@njit(cache=True)
+@kernel
 def command_catch(f, k):
     """PlayerAgent::doCatch(): catch along the diagonal of the catch area, toward the ball."""
     p = f.pl[k]
@@ -163,7 +162,7 @@ def command_catch(f, k):
     p.cmd_b = 0.0
 
 
-@njit(cache=True)
+@kernel
 def command_kick_accel(f, k, ax, ay):
     """A kick giving the ball the acceleration (ax, ay) (m/cycle^2): power = |a| / kick rate, toward a."""
     rate = self_kick_rate(f, k)
