@@ -49,12 +49,12 @@ Ported:
 
 from __future__ import annotations
 
-from numba import njit
 
 from hfo_sim.engine import params as P
 from hfo_sim.engine.formation import (FORMATION_DEFENSE, FORMATION_NORMAL, FORMATION_OFFENSE,
                                       formation_position)
 from hfo_sim.engine.geom import bound, inertia_n_step_point
+from hfo_sim.engine.jit import kernel
 from hfo_sim.engine.world import (ball_dist_from, exist_kickable_opponent, exist_kickable_teammate, is_kickable,
                                  is_opponent, is_teammate, opponent_goalie)
 
@@ -105,7 +105,7 @@ THEIR_PENALTY_LINE_X = P.PENALTY_AREA_X    # theirPenaltyAreaLineX() = 36
 
 # --------------------------------------------------------------------------- world model
 
-@njit(cache=True)
+@kernel
 def wm_ball_velocity(f, k):
     """The ball velocity in k's world model: zero when an opponent can kick it and k cannot.
 
@@ -120,14 +120,14 @@ def wm_ball_velocity(f, k):
     return f.ball.vx, f.ball.vy
 
 
-@njit(cache=True)
+@kernel
 def wm_ball_inertia_point(f, k, n_step):
     """BallObject::inertiaPoint(n_step) with k's believed ball velocity (:func:`wm_ball_velocity`)."""
     vx, vy = wm_ball_velocity(f, k)
     return inertia_n_step_point(f.ball.x, f.ball.y, vx, vy, n_step, P.BALL_DECAY)
 
 
-@njit(cache=True)
+@kernel
 def _smooth_line(new_line, old_line, n_players, toward_goal):
     """The 'consider old line' step of updateOurDefenseLine (``toward_goal``) / updateTheirDefenseLine.
 
@@ -150,7 +150,7 @@ def _smooth_line(new_line, old_line, n_players, toward_goal):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_our_defense_line(f, k):
     """WorldModel::updateOurDefenseLine for player k; stores and returns ourDefenseLineX.
 
@@ -185,7 +185,7 @@ def update_our_defense_line(f, k):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_their_defense_line(f, k):
     """WorldModel::updateTheirDefenseLine + updateOffsideLine (PlayOn) for player k; stores and returns offsideLineX.
 
@@ -234,7 +234,7 @@ def update_their_defense_line(f, k):
     return new_line
 
 
-@njit(cache=True)
+@kernel
 def update_lines(f, k):
     """The line updates of WorldModel::updateJustBeforeDecision for player k, once per cycle before its decision.
 
@@ -247,7 +247,7 @@ def update_lines(f, k):
 
 # --------------------------------------------------------------------------- Strategy
 
-@njit(cache=True)
+@kernel
 def update_situation(self_min, mate_min, opp_min):
     """Strategy::updateSituation in PlayOn: SITUATION_DEFENSE / OFFENSE / NORMAL from the reach cycles."""
     our_min = min(self_min, mate_min)
@@ -258,7 +258,7 @@ def update_situation(self_min, mate_min, opp_min):
     return SITUATION_NORMAL
 
 
-@njit(cache=True)
+@kernel
 def playon_formation(situation):
     """Strategy::getFormation in PlayOn: the formation id (hfo_sim.engine.formation FORMATION_*) of a situation."""
     if situation == SITUATION_DEFENSE:
@@ -268,13 +268,13 @@ def playon_formation(situation):
     return FORMATION_NORMAL
 
 
-@njit(cache=True)
+@kernel
 def strategy_ball_step(self_min, mate_min, opp_min):
     """Strategy::updatePosition (PlayOn): ball_step = min(1000, teammateReachCycle, opponentReachCycle, selfReachCycle)."""
     return min(min(min(BALL_STEP_MAX, mate_min), opp_min), self_min)
 
 
-@njit(cache=True)
+@kernel
 def strategy_ball_point(f, k, self_min, mate_min, opp_min):
     """Strategy::updatePosition: the ball point the formation is read at, wm.ball().inertiaPoint(ball_step).
 
@@ -286,7 +286,7 @@ def strategy_ball_point(f, k, self_min, mate_min, opp_min):
     return wm_ball_inertia_point(f, k, strategy_ball_step(self_min, mate_min, opp_min))
 
 
-@njit(cache=True)
+@kernel
 def strategy_max_x(f, k, mate_min):
     """Strategy::updatePosition's offside cap (use_offside is on in HFO): home x is at most this.
 
@@ -301,7 +301,7 @@ def strategy_max_x(f, k, mate_min):
     return max_x - OFFSIDE_BUFFER
 
 
-@njit(cache=True)
+@kernel
 def strategy_position(f, k, fid, ball_x, ball_y, max_x):
     """Strategy::getPosition(self unum) after updatePosition: the home position of player k.
 
@@ -314,7 +314,7 @@ def strategy_position(f, k, fid, ball_x, ball_y, max_x):
     return x, y
 
 
-@njit(cache=True)
+@kernel
 def strategy_home_position(f, k, self_min, mate_min, opp_min):
     """Strategy::update then getPosition(unum) in PlayOn: (x, y, formation id) for player k.
 
@@ -326,7 +326,7 @@ def strategy_home_position(f, k, self_min, mate_min, opp_min):
     return x, y, fid
 
 
-@njit(cache=True)
+@kernel
 def get_normal_dash_power(f, k, self_min, mate_min, opp_min):
     """Strategy::get_normal_dash_power (HFO src/strategy.cpp): the dash power of Bhv_BasicMove for player k.
 
