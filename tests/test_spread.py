@@ -254,3 +254,16 @@ def test_step_hook_sees_the_start_and_every_step():
     assert seen == [((0, 5 * n + 5), None, 0.0, 0), ((1, 4 * n + 5), [4, 2], -1.0, 1),
                     ((n + 1, 4 * n + 4), [1, 3], 1.0, 2)]
     assert core.status == "COVERED" and core.done
+
+
+def test_a_reseeded_core_draws_its_seeds_stream_whatever_the_kept_prefix():
+    """``reset(seed)`` keeps each seed's first uniforms (UniformStream.PREFIX); the stream a core
+    consumes is still ``default_rng(seed).random()``'s, across the prefix's end and the blocks after it."""
+    core = SpreadCore()
+    n = core.PREFIX + core.BLOCK + 10
+    for seed in (5, 7, 5, 5):                       # 5 again: from the kept prefix
+        core._reseed(seed)
+        got = [core._uniform() for _ in range(n)]
+        assert got == np.random.default_rng(seed).random(n).tolist()
+    core._reseed(7)
+    assert [core._uniform() for _ in range(3)] == np.random.default_rng(7).random(3).tolist()

@@ -66,11 +66,23 @@ class UniformStream:
     """Uniforms in [0, 1) from ``self._rng``, drawn ``UNIFORM_BLOCK`` at a time (cheap per step), reseedable.
 
     Base of both grid cores; they set ``self._rng`` (from :func:`episode_rng`).
+
+    The uniforms handed out are ``self._rng.random()``'s stream in order, whatever the block size
+    (``rng.random(n)`` draws the same doubles as ``n`` calls of ``rng.random()``), so blocks change
+    only when the generator is asked, not what a core sees. A reseed costs a new generator and a
+    block, which is most of an evaluation episode of Spread; so the first ``PREFIX`` uniforms of
+    each seed are kept (at most ``PREFIX_SEEDS`` seeds per core: the runner's evaluation reuses a
+    fixed list of seeds) and a reseed to a kept seed starts from them, making the generator only
+    if the episode consumes more (it then skips the kept prefix: the same stream).
     """
 
     BLOCK = UNIFORM_BLOCK
+    PREFIX = 64
+    PREFIX_SEEDS = 1024
     _u: list = []          # the current block (replaced, never mutated) and the next index in it
     _ui = 0
+    _seed = None           # the seed of a kept prefix that is the current block, its generator not made yet
+    _prefixes = None
 
     def _reseed(self, seed) -> None:
         """A new generator from ``seed`` and a fresh stream; ``None`` keeps the stream going.
@@ -79,13 +91,29 @@ class UniformStream:
         """
         if seed is None:
             return
-        self._rng = np.random.default_rng(check_int("seed", seed))
-        self._u = []
+        seed = check_int("seed", seed)
+        prefixes = self._prefixes
+        if prefixes is None:
+            prefixes = self._prefixes = {}     # this core's own: seed -> its first PREFIX uniforms
+        prefix = prefixes.get(seed)
+        if prefix is None:
+            self._rng = np.random.default_rng(seed)
+            prefix = self._rng.random(self.PREFIX).tolist()
+            if len(prefixes) < self.PREFIX_SEEDS:
+                prefixes[seed] = prefix
+            self._seed = None
+        else:
+            self._seed = seed          # self._rng is made only when the prefix runs out
+        self._u = prefix
         self._ui = 0
 
     def _uniform(self) -> float:
         i = self._ui
         if i >= len(self._u):
+            if self._seed is not None:  # past a kept prefix: its generator, the prefix skipped
+                self._rng = np.random.default_rng(self._seed)
+                self._rng.random(len(self._u))
+                self._seed = None
             self._u = self._rng.random(self.BLOCK).tolist()
             i = 0
         self._ui = i + 1
