@@ -219,6 +219,8 @@ class Strategy(ABC):
     """
 
     name = "base"
+    #: True for a strategy whose ``decide`` is the agent's own ``act(state, explore=True)`` (Multi-IQL)
+    decides_alone = False
 
     def __init__(self, agents, b_ask, b_give, rng, *, v_a: float = 0.5, v_b: float = 1.5,
                  ask_after_first_episode: bool = False, ask_once_per_state: bool = False,
@@ -281,7 +283,7 @@ class Strategy(ABC):
         anything arrives (:meth:`_gather`), one ask is spent and :meth:`_use` decides;
         otherwise ``i`` acts ε-greedily.
         """
-        if not (isinstance(i, Integral) and 0 <= i < self.n_agents):
+        if not (type(i) is int and 0 <= i < self.n_agents):    # the fast check; numpy ints are checked below
             self._check_agent(i)
         agent = self.agents[i]
         if not self._try_ask(i, state, episode):

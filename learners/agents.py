@@ -76,6 +76,9 @@ class _TDLambda:
 
     algorithm = ""
     _watkins = False
+    #: linear learners: ``update`` in one kernel call (:func:`learners.kernels.td_update`), equal bit for bit
+    #: to its Python lines (False runs those; the tests compare the two)
+    _fused = True
 
     def __init__(self, n_actions: int, rep, alpha: float = 0.1, gamma: float = 0.9, lam: float = 0.9,
                  epsilon: float = 0.1, explore_probs=None, tie_order=None, rng: np.random.Generator | None = None,
@@ -130,6 +133,7 @@ class _TDLambda:
             self._step = self.alpha / n_active
             self._qc_state = self._qc_val = None  # cache of the last Q(state, .); cleared on writes
             self._qbuf = np.empty(n, dtype=np.float64)
+            self._tied: dict = {}                 # -mask of kernels.greedy -> the tied actions
         else:
             self.table: dict = {}
             self._step = self.alpha
@@ -202,8 +206,34 @@ class _TDLambda:
         if explore:
             if self._random() < self.epsilon:
                 return self._random_action()
+            if self.linear and self._fused:
+                return self._greedy_fused(state, True)
             return self._greedy(self._qlist(state), True)
+        if self.linear and self._fused:
+            return self._greedy_fused(state, False)
         return self._greedy(self._qlist(state), False)
+
+    def _greedy_fused(self, state, training: bool) -> int:
+        """:meth:`_greedy` of a linear learner by :func:`learners.kernels.greedy`: the same action and the
+        same random draw (ties in training: ``tied[int(random() * len(tied))]``, tied in increasing order)."""
+        a = _kernels().greedy(self.weights, state.tiles)
+        if a >= 0:
+            return a
+        return self._break_tie(a, state, training)
+
+    def _break_tie(self, a: int, state, training: bool) -> int:
+        """The greedy action when :func:`learners.kernels.greedy` returned ``a < 0`` (tied, or NaN)."""
+        if a == -1:                           # NaN, or too many actions for a mask
+            return self._greedy(self._qlist(state), training)
+        tied = self._tied.get(a)
+        if tied is None:
+            mask = -a
+            tied = self._tied[a] = tuple(b for b in range(self.n_actions) if mask >> b & 1)
+        if training:
+            return tied[int(self._random() * len(tied))]
+        for b in self.tie_order:
+            if b in tied:
+                return b
 
     # ---------------------------------------------------------------- counters
     def n_visit(self, state) -> int:
@@ -251,6 +281,35 @@ class _TDLambda:
             raise ValueError(f"{name} must be an action in 0..{self.n_actions - 1}, got {a}")
         return int(a)
 
+    def _reserve(self, n_new: int) -> tuple[int, int]:
+        """Linear traces: make room for ``n_new`` entries after the live ones; their (t0, t1).
+
+        The trace buffer holds one entry per (visit, active tile), oldest first, so the
+        coefficients are non-decreasing and dropping below the threshold cuts a prefix.
+        """
+        t0, t1 = self._t0, self._t1
+        if t1 + n_new > len(self._tidx):
+            live = t1 - t0
+            cap = max(2 * (live + n_new), self._tidx.shape[0])
+            idx_buf = np.empty(cap, dtype=np.intp)
+            coef_buf = np.empty(cap, dtype=np.float64)
+            idx_buf[:live] = self._tidx[t0:t1]
+            coef_buf[:live] = self._tcoef[t0:t1]
+            self._tidx, self._tcoef = idx_buf, coef_buf
+            self._t0, self._t1 = t0, t1 = 0, live
+        return t0, t1
+
+    def _advance(self, t0: int, t1: int, dead: int, decay: float) -> None:
+        """Linear traces after a step that left entries ``t0 .. t1``: the ``dead`` oldest dropped,
+        all of them when ``decay`` is 0 (the traces are cleared)."""
+        if decay == 0.0:
+            self._t0 = self._t1 = 0
+            return
+        t0 += dead
+        if t0 == t1:
+            t0 = t1 = 0
+        self._t0, self._t1 = t0, t1
+
     def _learn(self, s, a: int, delta: float, decay: float) -> None:
         """e(s, a) += 1; Q += step * delta * e; e *= decay (drop below threshold)."""
         tr = self._traces
@@ -258,31 +317,12 @@ class _TDLambda:
         step = self._step * delta
         if self.linear:
             self._qc_state = None
-            # trace buffer: one entry per (visit, active tile), oldest first, so the
-            # coefficients are non-decreasing and dropping below the threshold cuts a prefix
-            t0, t1 = self._t0, self._t1
-            n_new = len(s.tiles)
-            if t1 + n_new > self._tidx.shape[0]:
-                live = t1 - t0
-                cap = max(2 * (live + n_new), self._tidx.shape[0])
-                idx_buf = np.empty(cap, dtype=np.intp)
-                coef_buf = np.empty(cap, dtype=np.float64)
-                idx_buf[:live] = self._tidx[t0:t1]
-                coef_buf[:live] = self._tcoef[t0:t1]
-                self._tidx, self._tcoef = idx_buf, coef_buf
-                t0, t1 = 0, live
+            t0, t1 = self._reserve(len(s.tiles))
             # tidx[t1:t1 + n_new] = tiles * n_actions + a; coef[t1:t1 + n_new] = 1; t1 += n_new;
             # np.add.at(wflat, tidx[t0:t1], step * coef[t0:t1]); coef[t0:t1] *= decay; drop the prefix < thr
             dead = _kernels().trace_step(self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles, a, self.n_actions,
                                          step, decay, thr)
-            t1 += n_new
-            if decay == 0.0:
-                self._t0 = self._t1 = 0
-                return
-            t0 += dead
-            if t0 == t1:
-                t0 = t1 = 0
-            self._t0, self._t1 = t0, t1
+            self._advance(t0, t1 + len(s.tiles), dead, decay)
             return
         key = s.key
         table = self.table
@@ -318,8 +358,17 @@ class _TDLambda:
             self._check_action(a_next, "a_next")
         if k < 1:
             raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
-        q_next = self._qlist(s_next)
         gk = self.gamma if k == 1 else self.gamma ** k
+        if self.linear and self._fused:
+            # the lines below for a linear learner, in one kernel call (learners.kernels.td_update)
+            self._count(s.key, a)
+            self._qc_state = None
+            t0, t1 = self._reserve(len(s.tiles))
+            self._t0, self._t1 = _kernels().td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1,
+                                                      s.tiles, a, s_next.tiles, a_next, reward, gk, self.lam,
+                                                      self._watkins, self._step, self.trace_threshold)
+            return
+        q_next = self._qlist(s_next)
         decay = gk * self.lam
         if self._watkins:
             target = max(q_next)
@@ -330,6 +379,37 @@ class _TDLambda:
         delta = reward + gk * target - self._qlist(s)[a]
         self._count(s.key, a)
         self._learn(s, a, delta, decay)
+
+    def act_and_update(self, s, a: int, reward: float, s_next, k: int = 1) -> int:
+        """``a_next = act(s_next)``, then ``update(s, a, reward, s_next, a_next, k)``; returns ``a_next``.
+
+        The same random draws, weights, traces and counters as the two calls (a strategy that lets
+        the agent choose alone, Multi-IQL, lets the runner make them one); a linear learner does both
+        in one kernel call (:func:`learners.kernels.act_update`) unless the greedy action is tied.
+        """
+        if not (self.linear and self._fused):
+            a_next = self.act(s_next, explore=True)
+            self.update(s, a, reward, s_next, a_next, k)
+            return a_next
+        a_next = self._random_action() if self._random() < self.epsilon else -1     # -1: greedy, in the kernel
+        if not (0 <= a < self.n_actions):
+            self._check_action(a, "a")
+        if k < 1:
+            raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
+        gk = self.gamma if k == 1 else self.gamma ** k
+        self._count(s.key, a)
+        self._qc_state = None
+        t0, t1 = self._reserve(len(s.tiles))
+        kernels = _kernels()
+        args = (reward, gk, self.lam, self._watkins, self._step, self.trace_threshold)
+        a_next, self._t0, self._t1 = kernels.act_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1,
+                                                        s.tiles, a, s_next.tiles, a_next, *args)
+        if a_next < 0:                         # a tie in s_next: broken as act breaks it, then the update
+            a_next = self._break_tie(a_next, s_next, True)
+            self._qc_state = None
+            self._t0, self._t1 = kernels.td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles,
+                                                   a, s_next.tiles, a_next, *args)
+        return a_next
 
     def update_terminal(self, s, a: int, reward: float, k: int = 1) -> None:
         """The last step of an episode: delta = reward - Q(s, a); traces are cleared."""

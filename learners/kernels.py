@@ -10,7 +10,11 @@ are the same:
   first (numpy's ``take(...).sum(axis=0)`` reduces the rows in that order);
 - :func:`trace_step`: the new visit's entries appended to the trace buffer, ``w[idx] += step * coef``
   entry by entry in buffer order (``np.add.at``), then the decay of the coefficients and the count
-  of entries that fell below the threshold.
+  of entries that fell below the threshold;
+- :func:`td_update`: a linear learner's whole ``update`` (Q(s', .), Q(s, a), the target, Watkins' cut,
+  delta, then :func:`trace_step`), the Python lines of :meth:`learners.agents._TDLambda.update`;
+- :func:`greedy`: the argmax of Q(s, .), the tied actions as a bit mask;
+- :func:`act_update`: :func:`greedy` then :func:`td_update` in one call (``act`` then ``update``).
 
 Imported on first use, so that importing the toolkit does not load numba.
 """
@@ -93,3 +97,87 @@ def trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_actions, step, decay, thr)
         else:
             break
     return dead
+
+
+@njit(cache=True)
+def td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+              step_size, thr):
+    """One linear TD(lambda) step of :meth:`learners.agents._TDLambda.update`, its Python lines in one call.
+
+    ``Q(s', .)`` and ``Q(s, a)`` as :func:`q_sum` adds them (tile order from the first);
+    ``target = max_b Q(s', b)`` (Python's ``max``: the first maximal value) when ``watkins``, else
+    ``Q(s', a_next)``; ``decay = gk * lam``, 0 (Watkins' cut) when ``Q(s', a_next) < target``;
+    ``delta = reward + gk * target - Q(s, a)``; then :func:`trace_step` with ``step_size * delta``
+    on the live entries ``t0 .. t1`` (the buffers have room for the new ones). Returns the live
+    entries after it, ``(t0, t1)``: the ones below ``thr`` dropped, none left after a cut.
+    """
+    n_a = weights.shape[1]
+    first = tiles_next[0]
+    q_an = weights[first, a_next]
+    for t in range(1, len(tiles_next)):
+        q_an += weights[tiles_next[t], a_next]
+    decay = gk * lam
+    if watkins:
+        target = weights[first, 0]
+        for t in range(1, len(tiles_next)):
+            target += weights[tiles_next[t], 0]
+        for b in range(1, n_a):
+            v = weights[first, b]
+            for t in range(1, len(tiles_next)):
+                v += weights[tiles_next[t], b]
+            if v > target:
+                target = v
+        if q_an != target:
+            decay = 0.0
+    else:
+        target = q_an
+    q_sa = weights[tiles[0], a]
+    for t in range(1, len(tiles)):
+        q_sa += weights[tiles[t], a]
+    delta = reward + gk * target - q_sa
+    dead = trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_a, step_size * delta, decay, thr)
+    t1 += len(tiles)
+    t0 += dead
+    if decay == 0.0 or t0 == t1:
+        return 0, 0
+    return t0, t1
+
+
+@njit(cache=True)
+def greedy(weights, tiles):
+    """The greedy action on ``Q(s, .)`` (:func:`q_sum`'s sums): the unique largest ``a``, or ``-mask`` when
+    several tie for the largest (bit ``b`` of ``mask`` set for each tied ``b``; the caller breaks the tie),
+    or -1 when a value is NaN or there are more than 62 actions (the caller uses the Python list)."""
+    n_a = weights.shape[1]
+    if n_a > 62:
+        return -1
+    best = -1
+    top = 0.0
+    mask = 0
+    first = tiles[0]
+    for b in range(n_a):
+        v = weights[first, b]
+        for t in range(1, len(tiles)):
+            v += weights[tiles[t], b]
+        if v != v:
+            return -1
+        if best < 0 or v > top:
+            best, top, mask = b, v, 1 << b
+        elif v == top:
+            mask |= 1 << b
+    return best if mask == 1 << best else -mask
+
+
+@njit(cache=True)
+def act_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+               step_size, thr):
+    """:func:`td_update` with ``a_next`` the greedy action in ``s'`` when ``a_next < 0`` (:func:`greedy`, on the
+    weights before the update). Returns ``(a_next, t0, t1)``; when the greedy action is not unique
+    (:func:`greedy`'s ``-mask`` or -1) that value, and nothing is updated (``t0, t1`` as given)."""
+    if a_next < 0:
+        a_next = greedy(weights, tiles_next)
+        if a_next < 0:
+            return a_next, t0, t1
+    t0, t1 = td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+                       step_size, thr)
+    return a_next, t0, t1

@@ -306,6 +306,9 @@ class TileCoding:
         self._s32 = np.uint64(32)
         self._ids = np.empty(T, dtype=np.int64)
         self._shift_arg = -1 if self._shift is None else self._shift
+        # the arguments of kernels.tile_ids after x
+        self._args = (self.low, self.high, self._scale, self._disp, self._shift_arg, self.n_tilings, self._mult,
+                      self._tiling_term, self._mem, self._ids)
 
     @property
     def spec(self) -> dict:
@@ -336,17 +339,15 @@ class TileCoding:
                     raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
                 self._setup(shape[0])
             x = _float_vector(obs, self.n_dims, "TileCoding")
-        lo, hi = self.low, self.high
-        ids = self._ids
+        args = self._args
         tile_ids = _kernels().tile_ids
-        args = (lo, hi, self._scale, self._disp, self._shift_arg, self.n_tilings, self._mult, self._tiling_term,
-                self._mem, ids)
         if not tile_ids(x, *args):                # a value outside [low, high], or NaN: nothing was written
+            lo, hi = self.low, self.high
             for d, v in enumerate(x.tolist()):
                 if not (lo - RANGE_TOLERANCE <= v <= hi + RANGE_TOLERANCE):
                     raise _range_error(d, v, lo, hi)
             tile_ids(np.clip(x, lo, hi), *args)
-        t = tuple(ids.tolist())
+        t = tuple(self._ids.tolist())
         return State(t, t)
 
     def tile_ids_reference(self, obs) -> tuple:

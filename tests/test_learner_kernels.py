@@ -58,3 +58,61 @@ def test_trace_step_equals_add_at_decay_and_threshold():
         c_ref[t0:end] *= decay
         assert coef.tolist() == c_ref.tolist()
         assert dead == int(np.searchsorted(c_ref[t0:end], thr))
+
+
+@pytest.mark.parametrize("linear", [True, False])
+@pytest.mark.parametrize("algorithm", ["q", "sarsa"])
+def test_fused_linear_act_and_update_equal_the_python_lines(algorithm, linear):
+    """``act`` and ``update`` of a linear learner run :func:`kernels.greedy` and :func:`kernels.td_update`,
+    ``act_and_update`` :func:`kernels.act_update`; with ``_fused = False`` they run the Python formulas.
+    Same actions, weights (or table), traces and counters, and the same random stream after."""
+    from learners import QLambda, SarsaLambda, Tabular
+
+    cls = QLambda if algorithm == "q" else SarsaLambda
+    if linear:
+        rep = TileCoding(4, n_tilings=8, tile_width=0.5, memory_size=512)      # small: tiles collide
+    else:
+        rep = Tabular(scale=2)
+    fused, plain, both = (cls(5, rep, epsilon=0.2, rng=np.random.default_rng(7)) for _ in range(3))
+    plain._fused = False
+    agents = (fused, plain, both)
+
+    def same():
+        if linear:
+            assert fused.weights.tobytes() == plain.weights.tobytes() == both.weights.tobytes()
+            live = [ag._tcoef[ag._t0:ag._t1].tobytes() for ag in agents]
+            assert live[0] == live[1] == live[2]
+            idx = [ag._tidx[ag._t0:ag._t1].tolist() for ag in agents]
+            assert idx[0] == idx[1] == idx[2]
+        else:
+            assert fused.table == plain.table == both.table and fused._traces == plain._traces == both._traces
+
+    walk = np.random.default_rng(3)
+    for episode in range(60):
+        for ag in agents:
+            ag.begin_episode()
+        x = walk.uniform(-1, 1, 4)
+        s = rep.encode(x)
+        a = [ag.act(s) for ag in agents]
+        assert a[0] == a[1] == a[2]
+        for _ in range(int(walk.integers(1, 40))):
+            x = np.clip(x + walk.choice([-0.5, 0.0, 0.5], size=4), -1, 1)
+            s2 = rep.encode(x)
+            explore = walk.random() < 0.8
+            r, k = float(walk.choice([0.0, 0.0, 1.0, -0.5])), int(walk.choice([1, 1, 3]))
+            a2 = [ag.act(s2, explore=explore) for ag in (fused, plain)]
+            for ag, b, b2 in zip((fused, plain), a, a2):
+                ag.update(s, b, r, s2, b2, k)
+            if explore:
+                a2.append(both.act_and_update(s, a[2], r, s2, k))
+            else:
+                a2.append(both.act(s2, explore=False))
+                both.update(s, a[2], r, s2, a2[2], k)
+            assert a2[0] == a2[1] == a2[2]
+            same()
+            s, a = s2, a2
+        for ag, b in zip(agents, a):
+            ag.update_terminal(s, b, 1.0)
+        same()
+    assert fused._m == plain._m == both._m and fused._n == plain._n == both._n
+    assert fused.rng.random() == plain.rng.random() == both.rng.random()

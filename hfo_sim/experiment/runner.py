@@ -137,17 +137,22 @@ class Run:
         ret = [0.0] * n         # reward since the agent's last decision, discounted per cycle
         since = [0] * n         # cycles since the agent's last decision
         step = 0
+        # a strategy that lets each agent choose alone (Multi-IQL): its act and its update in one call
+        alone = getattr(self.strategy, "decides_alone", False) and self.recorder is None
         while not dom.done:
             deciders = dom.deciders()
             actions = []
             for i in deciders:
                 s = rep.encode(dom.observation(i))
-                if self.recorder is None:
-                    a = decide(i, s, episode, step)
+                if alone and prev_s[i] is not None:
+                    a = agents[i].act_and_update(prev_s[i], prev_a[i], ret[i], s, since[i])
                 else:
-                    a = self._decide_logged(i, s, episode, step)
-                if prev_s[i] is not None:
-                    agents[i].update(prev_s[i], prev_a[i], ret[i], s, a, since[i])
+                    if self.recorder is None:
+                        a = decide(i, s, episode, step)
+                    else:
+                        a = self._decide_logged(i, s, episode, step)
+                    if prev_s[i] is not None:
+                        agents[i].update(prev_s[i], prev_a[i], ret[i], s, a, since[i])
                 prev_s[i] = s
                 prev_a[i] = a
                 ret[i] = 0.0
