@@ -141,8 +141,7 @@ class _TDLambda:
         self._tidx = np.empty(512, dtype=np.intp)
         self._tcoef = np.empty(512, dtype=np.float64)
         self._t0 = self._t1 = 0
-        self._m: dict = {}
-        self._n: dict = {}
+        self._m: dict = {}                        # key -> m_visit of each action (n_visit: their sum)
 
     # ---------------------------------------------------------------- Q access
     def _qlist(self, state) -> list:
@@ -237,8 +236,9 @@ class _TDLambda:
 
     # ---------------------------------------------------------------- counters
     def n_visit(self, state) -> int:
-        """Training updates of any pair taken in ``state``."""
-        return self._n.get(state.key, 0)
+        """Training updates of any pair taken in ``state`` (the sum of its ``m_visit``)."""
+        row = self._m.get(state.key)
+        return 0 if row is None else sum(row)
 
     def m_visit(self, state, a: int) -> int:
         """Training updates of ``(state, a)`` as the pair taken."""
@@ -250,7 +250,6 @@ class _TDLambda:
         if row is None:
             row = self._m[key] = [0] * self.n_actions
         row[a] += 1
-        self._n[key] = self._n.get(key, 0) + 1
 
     # ---------------------------------------------------------------- learning
     def begin_episode(self) -> None:
@@ -399,16 +398,21 @@ class _TDLambda:
         gk = self.gamma if k == 1 else self.gamma ** k
         self._count(s.key, a)
         self._qc_state = None
-        t0, t1 = self._reserve(len(s.tiles))
+        t0, t1 = self._t0, self._t1
+        if t1 + len(s.tiles) > len(self._tidx):
+            t0, t1 = self._reserve(len(s.tiles))
         kernels = _kernels()
         args = (reward, gk, self.lam, self._watkins, self._step, self.trace_threshold)
         a_next, self._t0, self._t1 = kernels.act_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1,
                                                         s.tiles, a, s_next.tiles, a_next, *args)
-        if a_next < 0:                         # a tie in s_next: broken as act breaks it, then the update
-            a_next = self._break_tie(a_next, s_next, True)
-            self._qc_state = None
-            self._t0, self._t1 = kernels.td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles,
-                                                   a, s_next.tiles, a_next, *args)
+        if a_next >= 0:
+            return a_next
+        if a_next != -1:                       # tied in s_next, the update made: the tie broken as act breaks it
+            return self._break_tie(a_next, s_next, True)
+        a_next = self._greedy(self._qlist(s_next), True)     # NaN or a signed-zero tie: act's Python lines,
+        self._qc_state = None                                # then the update
+        self._t0, self._t1 = kernels.td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles,
+                                               a, s_next.tiles, a_next, *args)
         return a_next
 
     def update_terminal(self, s, a: int, reward: float, k: int = 1) -> None:
@@ -554,5 +558,4 @@ def from_state_dict(state: dict, rng: np.random.Generator | None = None, where: 
         raise ValueError(f"{where}: m_rows shape {mrows.shape} does not match ({len(mkeys)}, {n_actions})")
     for k, row in zip(mkeys, mrows.tolist()):
         agent._m[k] = row
-        agent._n[k] = sum(row)
     return agent

@@ -21,6 +21,8 @@ Imported on first use, so that importing the toolkit does not load numba.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -144,40 +146,63 @@ def td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, 
 
 
 @njit(cache=True)
-def greedy(weights, tiles):
-    """The greedy action on ``Q(s, .)`` (:func:`q_sum`'s sums): the unique largest ``a``, or ``-mask`` when
-    several tie for the largest (bit ``b`` of ``mask`` set for each tied ``b``; the caller breaks the tie),
-    or -1 when a value is NaN or there are more than 62 actions (the caller uses the Python list)."""
+def _argmax(weights, tiles):
+    """``(best, mask, same)`` of ``Q(s, .)`` (:func:`q_sum`'s sums): the first largest action, the bit mask of
+    the actions equal to it, and whether those are all the same double (False when +0.0 and -0.0 tie);
+    ``best = -1`` when a value is NaN or there are more than 62 actions."""
     n_a = weights.shape[1]
     if n_a > 62:
-        return -1
+        return -1, 0, False
     best = -1
     top = 0.0
     mask = 0
+    same = True
     first = tiles[0]
     for b in range(n_a):
         v = weights[first, b]
         for t in range(1, len(tiles)):
             v += weights[tiles[t], b]
         if v != v:
-            return -1
+            return -1, 0, False
         if best < 0 or v > top:
-            best, top, mask = b, v, 1 << b
+            best, top, mask, same = b, v, 1 << b, True
         elif v == top:
             mask |= 1 << b
-    return best if mask == 1 << best else -mask
+            if math.copysign(1.0, v) != math.copysign(1.0, top):
+                same = False
+    return best, mask, same
+
+
+@njit(cache=True)
+def greedy(weights, tiles):
+    """The greedy action on ``Q(s, .)`` (:func:`q_sum`'s sums): the unique largest ``a``, or ``-mask`` when
+    several tie for the largest (bit ``b`` of ``mask`` set for each tied ``b``; the caller breaks the tie),
+    or -1 when a value is NaN or there are more than 62 actions (the caller uses the Python list)."""
+    best, mask, _ = _argmax(weights, tiles)
+    if best < 0 or mask == 1 << best:
+        return best
+    return -mask
 
 
 @njit(cache=True)
 def act_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
                step_size, thr):
     """:func:`td_update` with ``a_next`` the greedy action in ``s'`` when ``a_next < 0`` (:func:`greedy`, on the
-    weights before the update). Returns ``(a_next, t0, t1)``; when the greedy action is not unique
-    (:func:`greedy`'s ``-mask`` or -1) that value, and nothing is updated (``t0, t1`` as given)."""
+    weights before the update). Returns ``(a_next, t0, t1)``.
+
+    When several actions tie for the largest ``Q(s', .)`` the update is the same whichever of them is
+    taken (``a_next`` enters only through ``Q(s', a_next)``, equal for all of them, and Watkins' cut,
+    which none of them makes), so it is made and ``-mask`` returned for the caller to pick one;
+    unless the tied values differ in the sign of a zero, or one is NaN: then nothing is updated and
+    -1 returned (``t0, t1`` as given), for the caller to do it.
+    """
     if a_next < 0:
-        a_next = greedy(weights, tiles_next)
-        if a_next < 0:
-            return a_next, t0, t1
-    t0, t1 = td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+        best, mask, same = _argmax(weights, tiles_next)
+        if best < 0 or not same:
+            return -1, t0, t1
+        a_next = best if mask == 1 << best else -mask
+    else:
+        best = a_next
+    t0, t1 = td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, best, reward, gk, lam, watkins,
                        step_size, thr)
     return a_next, t0, t1

@@ -270,7 +270,15 @@ class TileCoding:
     8 B * 2**16 * 5 = 2.6 MB for the defaults and 5 actions.
     ``n_dims=None`` fixes the dimension from the first observation encoded.
     ``key = tiles`` = the tuple of the ``n_tilings`` ids (tiling order).
+
+    Encoded float64 observations are memoised by their bytes (at most :attr:`CACHE_SIZE`; the
+    first seen are kept): a grid domain's observations repeat (Predator-Prey on the 5 x 5 torus
+    has 255,024 per predator), and the same observation gives the same State object, so the
+    learners' counters find their key by identity.
     """
+
+    #: at most this many encoded observations are memoised (a float64 observation's bytes -> State)
+    CACHE_SIZE = 1 << 18
 
     def __init__(self, n_dims: int | None, n_tilings: int = 8, tile_width: float = 0.5, low: float = -1.0,
                  high: float = 1.0, memory_size: int = 2 ** 16):
@@ -285,6 +293,7 @@ class TileCoding:
         self.n_features = self.memory_size
         self.n_active = self.n_tilings
         self.n_dims = None
+        self._cache: dict[bytes, State] = {}
         if n_dims is not None:
             self._setup(_check_positive_int("n_dims", n_dims))
 
@@ -331,14 +340,23 @@ class TileCoding:
     def encode(self, obs) -> State:
         """Observation (``n_dims`` floats in [low, high]) -> ``State(tiles, tiles)``."""
         if type(obs) is np.ndarray and obs.shape == (self.n_dims,) and obs.dtype == np.float64:
-            x = obs
-        else:
-            if self.n_dims is None:
-                shape = np.shape(obs)
-                if len(shape) != 1 or shape[0] < 1:
-                    raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
-                self._setup(shape[0])
-            x = _float_vector(obs, self.n_dims, "TileCoding")
+            raw = obs.tobytes()
+            cached = self._cache.get(raw)
+            if cached is not None:
+                return cached
+            state = self._encode(obs)
+            if len(self._cache) < self.CACHE_SIZE:
+                self._cache[raw] = state
+            return state
+        if self.n_dims is None:
+            shape = np.shape(obs)
+            if len(shape) != 1 or shape[0] < 1:
+                raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
+            self._setup(shape[0])
+        return self._encode(_float_vector(obs, self.n_dims, "TileCoding"))
+
+    def _encode(self, x: np.ndarray) -> State:
+        """:meth:`encode` of a float64 vector of the right shape, not memoised."""
         args = self._args
         tile_ids = _kernels().tile_ids
         if not tile_ids(x, *args):                # a value outside [low, high], or NaN: nothing was written

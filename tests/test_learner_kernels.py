@@ -60,7 +60,7 @@ def test_trace_step_equals_add_at_decay_and_threshold():
         assert dead == int(np.searchsorted(c_ref[t0:end], thr))
 
 
-@pytest.mark.parametrize("linear", [True, False])
+@pytest.mark.parametrize("linear", [True, False, "signed zeros"])
 @pytest.mark.parametrize("algorithm", ["q", "sarsa"])
 def test_fused_linear_act_and_update_equal_the_python_lines(algorithm, linear):
     """``act`` and ``update`` of a linear learner run :func:`kernels.greedy` and :func:`kernels.td_update`,
@@ -76,6 +76,9 @@ def test_fused_linear_act_and_update_equal_the_python_lines(algorithm, linear):
     fused, plain, both = (cls(5, rep, epsilon=0.2, rng=np.random.default_rng(7)) for _ in range(3))
     plain._fused = False
     agents = (fused, plain, both)
+    if linear == "signed zeros":           # Q(s, 1) = -0.0 ties with Q(s, 0) = 0.0: act_update's Python way
+        for ag in agents:
+            ag.weights[:, 1] = -0.0
 
     def same():
         if linear:
@@ -114,5 +117,5 @@ def test_fused_linear_act_and_update_equal_the_python_lines(algorithm, linear):
         for ag, b in zip(agents, a):
             ag.update_terminal(s, b, 1.0)
         same()
-    assert fused._m == plain._m == both._m and fused._n == plain._n == both._n
+    assert fused._m == plain._m == both._m
     assert fused.rng.random() == plain.rng.random() == both.rng.random()
