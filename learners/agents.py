@@ -17,7 +17,7 @@ uses them (docs/learners.md; alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
   moves ``Q(s, a)`` by ``alpha * delta`` when the tiles do not collide.
 * Traces are sparse and an update costs O(number of traced entries).  Tabular: a dict
   ``(key, a) -> e``; a trace that decays below ``trace_threshold`` (default 1e-4; 0 keeps
-  every trace until the episode ends) is dropped.  Linear: a buffer with one entry
+  every trace until the episode ends) is dropped (the dict holds ``[row, a, e]``, the Q row itself).  Linear: a buffer with one entry
   ``(tile * n_actions + a, coefficient)`` per visit and active tile (accumulating traces are
   the sum of these); an entry is dropped once its coefficient is below the threshold.
   The linear inner loops (``Q(s, .)`` and the trace update) run in :mod:`learners.kernels`,
@@ -273,7 +273,8 @@ class _TDLambda:
             c = self._tcoef[self._t0:self._t1]
             flat = np.asarray(state.tiles, dtype=np.intp) * self.n_actions + a
             return float(sum(c[idx == f].sum() for f in flat))
-        return self._traces.get((state.key, a), 0.0)
+        entry = self._traces.get((state.key, a))
+        return 0.0 if entry is None else entry[2]
 
     def _check_action(self, a, name: str) -> int:
         if not (0 <= a < self.n_actions) or a != int(a):
@@ -323,20 +324,27 @@ class _TDLambda:
                                          step, decay, thr)
             self._advance(t0, t1 + len(s.tiles), dead, decay)
             return
-        key = s.key
-        table = self.table
-        if key not in table:
-            table[key] = list(self._zero)
-        p = (key, a)
-        tr[p] = tr.get(p, 0.0) + 1.0
+        # tabular traces: (key, a) -> [row, a, e], row = table[key] (rows are never replaced), so that
+        # the loop below reads e(k, b) and adds to Q(k, b) without hashing a key:
+        #   for every traced (k, b): Q(k, b) += step * e(k, b); e(k, b) *= decay; drop it if below thr
+        p = (s.key, a)
+        entry = tr.get(p)
+        if entry is None:
+            table = self.table
+            row = table.get(s.key)
+            if row is None:
+                row = table[s.key] = list(self._zero)
+            tr[p] = entry = [row, a, 0.0]
+        entry[2] += 1.0
         if decay == 0.0:
-            for (k, b), e in tr.items():
-                table[k][b] += step * e
+            for row, b, e in tr.values():
+                row[b] += step * e
             self._traces = {}
             return
         dead = None
-        for p, e in tr.items():
-            table[p[0]][p[1]] += step * e
+        for p, entry in tr.items():
+            row, b, e = entry
+            row[b] += step * e
             e *= decay
             if e < thr:
                 if dead is None:
@@ -344,7 +352,7 @@ class _TDLambda:
                 else:
                     dead.append(p)
             else:
-                tr[p] = e
+                entry[2] = e
         if dead is not None:
             for p in dead:
                 del tr[p]

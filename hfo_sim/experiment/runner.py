@@ -139,13 +139,16 @@ class Run:
         step = 0
         # a strategy that lets each agent choose alone (Multi-IQL): its act and its update in one call
         alone = getattr(self.strategy, "decides_alone", False) and self.recorder is None
+        act_and_update = [getattr(ag, "act_and_update", None) for ag in agents]
+        alone = alone and None not in act_and_update
+        encode, observation, deciders_of = rep.encode, dom.observation, dom.deciders
         while not dom.done:
-            deciders = dom.deciders()
+            deciders = deciders_of()
             actions = []
             for i in deciders:
-                s = rep.encode(dom.observation(i))
+                s = encode(observation(i))
                 if alone and prev_s[i] is not None:
-                    a = agents[i].act_and_update(prev_s[i], prev_a[i], ret[i], s, since[i])
+                    a = act_and_update[i](prev_s[i], prev_a[i], ret[i], s, since[i])
                 else:
                     if self.recorder is None:
                         a = decide(i, s, episode, step)
