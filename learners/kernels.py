@@ -86,18 +86,23 @@ def trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_actions, step, decay, thr)
         tidx[end] = tiles[j] * n_actions + a
         coef[end] = 1.0
         end += 1
+    if decay == 0.0:
+        for i in range(t0, end):
+            wflat[tidx[i]] += step * coef[i]
+        return 0
+    # one pass: each entry's add (in buffer order, with its coefficient before the decay), then its decay;
+    # the entries below thr after the decay are a prefix (the coefficients are non-decreasing)
+    dead = 0
+    alive = False
     for i in range(t0, end):
         wflat[tidx[i]] += step * coef[i]
-    if decay == 0.0:
-        return 0
-    for i in range(t0, end):
-        coef[i] *= decay
-    dead = 0
-    for i in range(t0, end):
-        if coef[i] < thr:
-            dead += 1
-        else:
-            break
+        c = coef[i] * decay
+        coef[i] = c
+        if not alive:
+            if c < thr:
+                dead += 1
+            else:
+                alive = True
     return dead
 
 

@@ -365,3 +365,24 @@ def test_pettingzoo_capture_terminates_all_predators():
         for o in obs.values():
             assert env.observation_space("predator_0").contains(o)
     assert "CAPTURED" in statuses
+
+
+@pytest.mark.parametrize("wrap", [True, False])
+def test_the_cell_pair_tables_give_the_formulas_observations_and_prey_moves(wrap):
+    """Grids up to TABLE_SIZE use per-cell-pair tables in observation() and _prey_action(); without
+    them (the formulas of larger grids) a core plays the same episodes."""
+    from hfo_sim.grid.predator_prey import PredatorPreyCore
+
+    tabled, plain = PredatorPreyCore(size=6, wrap=wrap, seed=3), PredatorPreyCore(size=6, wrap=wrap, seed=3)
+    assert tabled._pair_rel is not None
+    plain._pair_rel = plain._pair_dist = None
+    acts = np.random.default_rng(0).integers(0, 5, size=(3000, 4)).tolist()
+    for core in (tabled, plain):
+        core.reset()
+    for a in acts:
+        for core in (tabled, plain):
+            if core.done:
+                core.reset()
+        assert [tabled.observation(i).tobytes() for i in range(4)] == [plain.observation(i).tobytes() for i in range(4)]
+        assert tabled.step(a) == plain.step(a)
+        assert tabled.cells() == plain.cells()

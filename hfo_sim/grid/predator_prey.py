@@ -75,6 +75,8 @@ _PREY = N_PREDATORS            # mover index of the prey in the resolution order
 _N_MOVERS = N_PREDATORS + 1
 _PERMUTATIONS = tuple(itertools.permutations(range(_N_MOVERS)))   # 120 orders
 _N_PERMS = len(_PERMUTATIONS)
+#: Grids up to this many cells per side keep per-cell-pair tables of the observation and the prey's distances.
+TABLE_SIZE = 10
 #: Mover indices seen by predator i, in observation order (other predators, then the prey).
 _OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PREDATORS))
 
@@ -136,6 +138,14 @@ class PredatorPreyCore(GridCore):
             wrapped = list(range(-n, n))
             self._absd = [abs(d) for d in range(-n, n)]
         self._rel = [w / n for w in wrapped]      # normalised observation offset
+        # On grids up to TABLE_SIZE cells per side, the per-pair terms by cell pair (me * n_cells + other):
+        # the observation's (x, y) offsets and the prey's distance term, the same numbers as the formulas
+        # below them in observation() and _prey_action() (None on larger grids: the formulas run).
+        self._pair_rel = self._pair_dist = None
+        if n <= TABLE_SIZE:
+            absd, rel = self._absd, self._rel
+            self._pair_rel = [(rel[xs[o] - xs[c] + n], rel[ys[o] - ys[c] + n]) for c in range(n_cells) for o in range(n_cells)]
+            self._pair_dist = [absd[xs[o] + n - xs[c]] + absd[ys[o] + n - ys[c]] for c in range(n_cells) for o in range(n_cells)]
         self._pos = [0] * _N_MOVERS               # cells of predators 0-3, prey at 4
         self._occ = bytearray(n_cells)            # 1 where an agent stands
 
@@ -201,10 +211,14 @@ class PredatorPreyCore(GridCore):
             me = pos[i]
         except (IndexError, TypeError):
             raise ValueError(f"agent index must be an int in [0, {N_PREDATORS}), got {i!r}") from None
-        xs, ys, rel, n = self._xs, self._ys, self._rel, self.size
-        mx, my = xs[me] - n, ys[me] - n
         a, b, c, d = _OTHERS[i]
         a, b, c, d = pos[a], pos[b], pos[c], pos[d]
+        pair = self._pair_rel
+        if pair is not None:
+            me *= self._n_cells
+            return np.array(pair[me + a] + pair[me + b] + pair[me + c] + pair[me + d])
+        xs, ys, rel, n = self._xs, self._ys, self._rel, self.size
+        mx, my = xs[me] - n, ys[me] - n
         return np.array((rel[xs[a] - mx], rel[ys[a] - my], rel[xs[b] - mx], rel[ys[b] - my],
                          rel[xs[c] - mx], rel[ys[c] - my], rel[xs[d] - mx], rel[ys[d] - my]))
 
@@ -224,8 +238,11 @@ class PredatorPreyCore(GridCore):
         if self.prey_random > 0.0 and u() < self.prey_random:
             return int(u() * N_ACTIONS)
         pos, move, occ = self._pos, self._move, self._occ
-        xs, ys, absd, n = self._xs, self._ys, self._absd, self.size
         p = pos[_PREY]
+        dist = self._pair_dist
+        if dist is not None:
+            return self._prey_action_table(p, pos, move, occ, dist)
+        xs, ys, absd, n = self._xs, self._ys, self._absd, self.size
         px0, py0, px1, py1, px2, py2, px3, py3 = (
             xs[pos[0]] + n, ys[pos[0]] + n, xs[pos[1]] + n, ys[pos[1]] + n,
             xs[pos[2]] + n, ys[pos[2]] + n, xs[pos[3]] + n, ys[pos[3]] + n)
@@ -245,6 +262,29 @@ class PredatorPreyCore(GridCore):
             elif d == best:
                 ties += 1
                 # reservoir choice: each tied action ends up chosen with prob 1/ties
+                if u() * ties < 1.0:
+                    choice = a
+        return choice
+
+    def _prey_action_table(self, p, pos, move, occ, dist) -> int:
+        """:meth:`_prey_action`'s greedy part with the distance table (the same sums, ties and draws)."""
+        u = self._uniform
+        n_cells = self._n_cells
+        p0, p1, p2, p3 = pos[0], pos[1], pos[2], pos[3]
+        best = -1
+        ties = 0
+        choice = 0
+        b = p * N_ACTIONS
+        for a in range(N_ACTIONS):
+            c = move[b + a]
+            if a and (c == p or occ[c]):
+                continue                 # a wall or a predator: not a candidate
+            c *= n_cells
+            d = dist[c + p0] + dist[c + p1] + dist[c + p2] + dist[c + p3]
+            if d > best:
+                best, ties, choice = d, 1, a
+            elif d == best:
+                ties += 1
                 if u() * ties < 1.0:
                     choice = a
         return choice
