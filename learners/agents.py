@@ -404,7 +404,10 @@ class _TDLambda:
         if k < 1:
             raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
         gk = self.gamma if k == 1 else self.gamma ** k
-        self._count(s.key, a)
+        row = self._m.get(s.key)                # self._count(s.key, a)
+        if row is None:
+            row = self._m[s.key] = [0] * self.n_actions
+        row[a] += 1
         self._qc_state = None
         t0, t1 = self._t0, self._t1
         if t1 + len(s.tiles) > len(self._tidx):

@@ -34,6 +34,9 @@ RANGE_TOLERANCE = 1e-9
 """Observations may exceed ``[low, high]`` by this much (float rounding); they are clipped."""
 
 _MASK64 = (1 << 64) - 1
+#: the dtype of native float64 arrays (a singleton: ``a.dtype is _F64`` is the quick form of ``a.dtype == np.float64``
+#: for them; another float64 dtype object only takes the slower path)
+_F64 = np.dtype(np.float64)
 
 
 _KERNELS = None
@@ -153,7 +156,7 @@ class Tabular:
                 raise ValueError(f"Tabular expects {self.n_dims} values, got {x.shape[0]}")
             key = tuple(x.tolist())
             return State(key, (int_tuple_hash(key),))
-        if type(obs) is np.ndarray and obs.dtype == np.float64:
+        if type(obs) is np.ndarray and obs.dtype is _F64:
             raw = obs.tobytes()
             cached = self._cache.get(raw)
             if cached is not None:
@@ -293,6 +296,7 @@ class TileCoding:
         self.n_features = self.memory_size
         self.n_active = self.n_tilings
         self.n_dims = None
+        self._shape = None                         # (n_dims,) once known
         self._cache: dict[bytes, State] = {}
         if n_dims is not None:
             self._setup(_check_positive_int("n_dims", n_dims))
@@ -300,6 +304,7 @@ class TileCoding:
     def _setup(self, n_dims: int) -> None:
         """Fix the observation length (at construction, or from the first observation)."""
         self.n_dims = n_dims
+        self._shape = (n_dims,)
         T, D = self.n_tilings, n_dims
         self._scale = T / self.tile_width
         self._disp = (np.arange(T, dtype=np.int64)[:, None] * (2 * np.arange(D, dtype=np.int64) + 1)[None, :])
@@ -339,7 +344,7 @@ class TileCoding:
 
     def encode(self, obs) -> State:
         """Observation (``n_dims`` floats in [low, high]) -> ``State(tiles, tiles)``."""
-        if type(obs) is np.ndarray and obs.shape == (self.n_dims,) and obs.dtype == np.float64:
+        if type(obs) is np.ndarray and obs.dtype is _F64 and obs.shape == self._shape:
             raw = obs.tobytes()
             cached = self._cache.get(raw)
             if cached is not None:
