@@ -16,8 +16,9 @@ uses them (docs/learners.md; alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
   ``alpha / n_tilings`` per active tile (Sutton & Barto 2018, section 9.5.4), so one update
   moves ``Q(s, a)`` by ``alpha * delta`` when the tiles do not collide.
 * Traces are sparse and an update costs O(number of traced entries).  Tabular: a dict
-  ``(key, a) -> e``; a trace that decays below ``trace_threshold`` (default 1e-4; 0 keeps
-  every trace until the episode ends) is dropped (the dict holds ``[row, a, e]``, the Q row itself).  Linear: a buffer with one entry
+  ``(key, a) -> [row, a, e]`` (``row`` the Q row itself); a trace that decays below
+  ``trace_threshold`` (default 1e-4; 0 keeps every trace until the episode ends) is
+  dropped.  Linear: a buffer with one entry
   ``(tile * n_actions + a, coefficient)`` per visit and active tile (accumulating traces are
   the sum of these); an entry is dropped once its coefficient is below the threshold.
   The linear inner loops (``Q(s, .)`` and the trace update) run in :mod:`learners.kernels`,
@@ -76,8 +77,9 @@ class _TDLambda:
 
     algorithm = ""
     _watkins = False
-    #: linear learners: ``update`` in one kernel call (:func:`learners.kernels.td_update`), equal bit for bit
-    #: to its Python lines (False runs those; the tests compare the two)
+    #: linear learners: ``act``, ``update`` and ``act_and_update`` in one kernel call each
+    #: (:func:`learners.kernels.greedy`, ``td_update``, ``act_update``), equal bit for bit to the
+    #: Python lines (False runs those; the tests compare them)
     _fused = True
 
     def __init__(self, n_actions: int, rep, alpha: float = 0.1, gamma: float = 0.9, lam: float = 0.9,
@@ -392,7 +394,8 @@ class _TDLambda:
 
         The same random draws, weights, traces and counters as the two calls (a strategy that lets
         the agent choose alone, Multi-IQL, lets the runner make them one); a linear learner does both
-        in one kernel call (:func:`learners.kernels.act_update`) unless the greedy action is tied.
+        in one kernel call (:func:`learners.kernels.act_update`), breaking a tie of greedy actions
+        here as ``act`` does (only a tie of +0.0 with -0.0, or a NaN, goes through ``act``'s Python lines).
         """
         if not (self.linear and self._fused):
             a_next = self.act(s_next, explore=True)

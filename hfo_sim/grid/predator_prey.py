@@ -144,8 +144,9 @@ class PredatorPreyCore(GridCore):
         self._pair_rel = self._pair_dist = None
         if n <= TABLE_SIZE:
             absd, rel = self._absd, self._rel
-            self._pair_rel = [(rel[xs[o] - xs[c] + n], rel[ys[o] - ys[c] + n]) for c in range(n_cells) for o in range(n_cells)]
-            self._pair_dist = [absd[xs[o] + n - xs[c]] + absd[ys[o] + n - ys[c]] for c in range(n_cells) for o in range(n_cells)]
+            pairs = [(c, o) for c in range(n_cells) for o in range(n_cells)]
+            self._pair_rel = [(rel[xs[o] - xs[c] + n], rel[ys[o] - ys[c] + n]) for c, o in pairs]
+            self._pair_dist = [absd[xs[o] + n - xs[c]] + absd[ys[o] + n - ys[c]] for c, o in pairs]
         self._pos = [0] * _N_MOVERS               # cells of predators 0-3, prey at 4
         self._occ = bytearray(n_cells)            # 1 where an agent stands
 
