@@ -384,5 +384,9 @@ def test_the_cell_pair_tables_give_the_formulas_observations_and_prey_moves(wrap
             if core.done:
                 core.reset()
         assert [tabled.observation(i).tobytes() for i in range(4)] == [plain.observation(i).tobytes() for i in range(4)]
+        for core in (tabled, plain):
+            rows = core.observations()
+            assert rows.shape == (4, 8) and rows.dtype == np.float64
+            assert [r.tobytes() for r in rows] == [core.observation(i).tobytes() for i in range(4)]
         assert tabled.step(a) == plain.step(a)
         assert tabled.cells() == plain.cells()

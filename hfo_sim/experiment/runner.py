@@ -142,11 +142,14 @@ class Run:
         act_and_update = [getattr(ag, "act_and_update", None) for ag in agents]
         alone = alone and None not in act_and_update
         encode, observation, deciders_of = rep.encode, dom.observation, dom.deciders
+        # a core that makes every agent's observation at once (Predator-Prey): row i is observation(i)
+        observations = getattr(dom, "observations", None)
         while not dom.done:
             deciders = deciders_of()
             actions = []
+            rows = observations() if observations is not None else None
             for i in deciders:
-                s = encode(observation(i))
+                s = encode(observation(i) if rows is None else rows[i])
                 if alone and prev_s[i] is not None:
                     a = act_and_update[i](prev_s[i], prev_a[i], ret[i], s, since[i])
                 else:

@@ -223,6 +223,20 @@ class PredatorPreyCore(GridCore):
         return np.array((rel[xs[a] - mx], rel[ys[a] - my], rel[xs[b] - mx], rel[ys[b] - my],
                          rel[xs[c] - mx], rel[ys[c] - my], rel[xs[d] - mx], rel[ys[d] - my]))
 
+    def observations(self) -> np.ndarray:
+        """Every predator's :meth:`observation` at once: a fresh (4, 8) float64 array, row ``i`` predator
+        ``i``'s (the runner reads the rows; one array instead of four)."""
+        pair = self._pair_rel
+        if pair is None:
+            return np.stack([self.observation(i) for i in range(N_PREDATORS)])
+        p0, p1, p2, p3, p4 = self._pos
+        n_cells = self._n_cells
+        b0, b1, b2, b3 = p0 * n_cells, p1 * n_cells, p2 * n_cells, p3 * n_cells
+        return np.array((pair[b0 + p1] + pair[b0 + p2] + pair[b0 + p3] + pair[b0 + p4],
+                         pair[b1 + p0] + pair[b1 + p2] + pair[b1 + p3] + pair[b1 + p4],
+                         pair[b2 + p0] + pair[b2 + p1] + pair[b2 + p3] + pair[b2 + p4],
+                         pair[b3 + p0] + pair[b3 + p1] + pair[b3 + p2] + pair[b3 + p4]))
+
     def _captured(self) -> bool:
         p = self._pos[_PREY]
         move, occ = self._move, self._occ
