@@ -16,8 +16,9 @@ uses them (docs/learners.md; alpha = 0.1, gamma = 0.9, lambda = 0.9, epsilon = 0
   ``alpha / n_tilings`` per active tile (Sutton & Barto 2018, section 9.5.4), so one update
   moves ``Q(s, a)`` by ``alpha * delta`` when the tiles do not collide.
 * Traces are sparse and an update costs O(number of traced entries).  Tabular: a dict
-  ``(key, a) -> e``; a trace that decays below ``trace_threshold`` (default 1e-4; 0 keeps
-  every trace until the episode ends) is dropped.  Linear: a buffer with one entry
+  ``(key, a) -> [row, a, e]`` (``row`` the Q row itself); a trace that decays below
+  ``trace_threshold`` (default 1e-4; 0 keeps every trace until the episode ends) is
+  dropped.  Linear: a buffer with one entry
   ``(tile * n_actions + a, coefficient)`` per visit and active tile (accumulating traces are
   the sum of these); an entry is dropped once its coefficient is below the threshold.
   The linear inner loops (``Q(s, .)`` and the trace update) run in :mod:`learners.kernels`,
@@ -76,6 +77,10 @@ class _TDLambda:
 
     algorithm = ""
     _watkins = False
+    #: linear learners: ``act``, ``update`` and ``act_and_update`` in one kernel call each
+    #: (:func:`learners.kernels.greedy`, ``td_update``, ``act_update``), equal bit for bit to the
+    #: Python lines (False runs those; the tests compare them)
+    _fused = True
 
     def __init__(self, n_actions: int, rep, alpha: float = 0.1, gamma: float = 0.9, lam: float = 0.9,
                  epsilon: float = 0.1, explore_probs=None, tie_order=None, rng: np.random.Generator | None = None,
@@ -130,6 +135,7 @@ class _TDLambda:
             self._step = self.alpha / n_active
             self._qc_state = self._qc_val = None  # cache of the last Q(state, .); cleared on writes
             self._qbuf = np.empty(n, dtype=np.float64)
+            self._tied: dict = {}                 # -mask of kernels.greedy -> the tied actions
         else:
             self.table: dict = {}
             self._step = self.alpha
@@ -137,8 +143,7 @@ class _TDLambda:
         self._tidx = np.empty(512, dtype=np.intp)
         self._tcoef = np.empty(512, dtype=np.float64)
         self._t0 = self._t1 = 0
-        self._m: dict = {}
-        self._n: dict = {}
+        self._m: dict = {}                        # key -> m_visit of each action (n_visit: their sum)
 
     # ---------------------------------------------------------------- Q access
     def _qlist(self, state) -> list:
@@ -202,13 +207,40 @@ class _TDLambda:
         if explore:
             if self._random() < self.epsilon:
                 return self._random_action()
+            if self.linear and self._fused:
+                return self._greedy_fused(state, True)
             return self._greedy(self._qlist(state), True)
+        if self.linear and self._fused:
+            return self._greedy_fused(state, False)
         return self._greedy(self._qlist(state), False)
+
+    def _greedy_fused(self, state, training: bool) -> int:
+        """:meth:`_greedy` of a linear learner by :func:`learners.kernels.greedy`: the same action and the
+        same random draw (ties in training: ``tied[int(random() * len(tied))]``, tied in increasing order)."""
+        a = _kernels().greedy(self.weights, state.tiles)
+        if a >= 0:
+            return a
+        return self._break_tie(a, state, training)
+
+    def _break_tie(self, a: int, state, training: bool) -> int:
+        """The greedy action when :func:`learners.kernels.greedy` returned ``a < 0`` (tied, or NaN)."""
+        if a == -1:                           # NaN, or too many actions for a mask
+            return self._greedy(self._qlist(state), training)
+        tied = self._tied.get(a)
+        if tied is None:
+            mask = -a
+            tied = self._tied[a] = tuple(b for b in range(self.n_actions) if mask >> b & 1)
+        if training:
+            return tied[int(self._random() * len(tied))]
+        for b in self.tie_order:
+            if b in tied:
+                return b
 
     # ---------------------------------------------------------------- counters
     def n_visit(self, state) -> int:
-        """Training updates of any pair taken in ``state``."""
-        return self._n.get(state.key, 0)
+        """Training updates of any pair taken in ``state`` (the sum of its ``m_visit``)."""
+        row = self._m.get(state.key)
+        return 0 if row is None else sum(row)
 
     def m_visit(self, state, a: int) -> int:
         """Training updates of ``(state, a)`` as the pair taken."""
@@ -220,7 +252,6 @@ class _TDLambda:
         if row is None:
             row = self._m[key] = [0] * self.n_actions
         row[a] += 1
-        self._n[key] = self._n.get(key, 0) + 1
 
     # ---------------------------------------------------------------- learning
     def begin_episode(self) -> None:
@@ -244,12 +275,42 @@ class _TDLambda:
             c = self._tcoef[self._t0:self._t1]
             flat = np.asarray(state.tiles, dtype=np.intp) * self.n_actions + a
             return float(sum(c[idx == f].sum() for f in flat))
-        return self._traces.get((state.key, a), 0.0)
+        entry = self._traces.get((state.key, a))
+        return 0.0 if entry is None else entry[2]
 
     def _check_action(self, a, name: str) -> int:
         if not (0 <= a < self.n_actions) or a != int(a):
             raise ValueError(f"{name} must be an action in 0..{self.n_actions - 1}, got {a}")
         return int(a)
+
+    def _reserve(self, n_new: int) -> tuple[int, int]:
+        """Linear traces: make room for ``n_new`` entries after the live ones; their (t0, t1).
+
+        The trace buffer holds one entry per (visit, active tile), oldest first, so the
+        coefficients are non-decreasing and dropping below the threshold cuts a prefix.
+        """
+        t0, t1 = self._t0, self._t1
+        if t1 + n_new > len(self._tidx):
+            live = t1 - t0
+            cap = max(2 * (live + n_new), self._tidx.shape[0])
+            idx_buf = np.empty(cap, dtype=np.intp)
+            coef_buf = np.empty(cap, dtype=np.float64)
+            idx_buf[:live] = self._tidx[t0:t1]
+            coef_buf[:live] = self._tcoef[t0:t1]
+            self._tidx, self._tcoef = idx_buf, coef_buf
+            self._t0, self._t1 = t0, t1 = 0, live
+        return t0, t1
+
+    def _advance(self, t0: int, t1: int, dead: int, decay: float) -> None:
+        """Linear traces after a step that left entries ``t0 .. t1``: the ``dead`` oldest dropped,
+        all of them when ``decay`` is 0 (the traces are cleared)."""
+        if decay == 0.0:
+            self._t0 = self._t1 = 0
+            return
+        t0 += dead
+        if t0 == t1:
+            t0 = t1 = 0
+        self._t0, self._t1 = t0, t1
 
     def _learn(self, s, a: int, delta: float, decay: float) -> None:
         """e(s, a) += 1; Q += step * delta * e; e *= decay (drop below threshold)."""
@@ -258,46 +319,34 @@ class _TDLambda:
         step = self._step * delta
         if self.linear:
             self._qc_state = None
-            # trace buffer: one entry per (visit, active tile), oldest first, so the
-            # coefficients are non-decreasing and dropping below the threshold cuts a prefix
-            t0, t1 = self._t0, self._t1
-            n_new = len(s.tiles)
-            if t1 + n_new > self._tidx.shape[0]:
-                live = t1 - t0
-                cap = max(2 * (live + n_new), self._tidx.shape[0])
-                idx_buf = np.empty(cap, dtype=np.intp)
-                coef_buf = np.empty(cap, dtype=np.float64)
-                idx_buf[:live] = self._tidx[t0:t1]
-                coef_buf[:live] = self._tcoef[t0:t1]
-                self._tidx, self._tcoef = idx_buf, coef_buf
-                t0, t1 = 0, live
+            t0, t1 = self._reserve(len(s.tiles))
             # tidx[t1:t1 + n_new] = tiles * n_actions + a; coef[t1:t1 + n_new] = 1; t1 += n_new;
             # np.add.at(wflat, tidx[t0:t1], step * coef[t0:t1]); coef[t0:t1] *= decay; drop the prefix < thr
             dead = _kernels().trace_step(self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles, a, self.n_actions,
                                          step, decay, thr)
-            t1 += n_new
-            if decay == 0.0:
-                self._t0 = self._t1 = 0
-                return
-            t0 += dead
-            if t0 == t1:
-                t0 = t1 = 0
-            self._t0, self._t1 = t0, t1
+            self._advance(t0, t1 + len(s.tiles), dead, decay)
             return
-        key = s.key
-        table = self.table
-        if key not in table:
-            table[key] = list(self._zero)
-        p = (key, a)
-        tr[p] = tr.get(p, 0.0) + 1.0
+        # tabular traces: (key, a) -> [row, a, e], row = table[key] (rows are never replaced), so that
+        # the loop below reads e(k, b) and adds to Q(k, b) without hashing a key:
+        #   for every traced (k, b): Q(k, b) += step * e(k, b); e(k, b) *= decay; drop it if below thr
+        p = (s.key, a)
+        entry = tr.get(p)
+        if entry is None:
+            table = self.table
+            row = table.get(s.key)
+            if row is None:
+                row = table[s.key] = list(self._zero)
+            tr[p] = entry = [row, a, 0.0]
+        entry[2] += 1.0
         if decay == 0.0:
-            for (k, b), e in tr.items():
-                table[k][b] += step * e
+            for row, b, e in tr.values():
+                row[b] += step * e
             self._traces = {}
             return
         dead = None
-        for p, e in tr.items():
-            table[p[0]][p[1]] += step * e
+        for p, entry in tr.items():
+            row, b, e = entry
+            row[b] += step * e
             e *= decay
             if e < thr:
                 if dead is None:
@@ -305,7 +354,7 @@ class _TDLambda:
                 else:
                     dead.append(p)
             else:
-                tr[p] = e
+                entry[2] = e
         if dead is not None:
             for p in dead:
                 del tr[p]
@@ -318,8 +367,17 @@ class _TDLambda:
             self._check_action(a_next, "a_next")
         if k < 1:
             raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
-        q_next = self._qlist(s_next)
         gk = self.gamma if k == 1 else self.gamma ** k
+        if self.linear and self._fused:
+            # the lines below for a linear learner, in one kernel call (learners.kernels.td_update)
+            self._count(s.key, a)
+            self._qc_state = None
+            t0, t1 = self._reserve(len(s.tiles))
+            self._t0, self._t1 = _kernels().td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1,
+                                                      s.tiles, a, s_next.tiles, a_next, reward, gk, self.lam,
+                                                      self._watkins, self._step, self.trace_threshold)
+            return
+        q_next = self._qlist(s_next)
         decay = gk * self.lam
         if self._watkins:
             target = max(q_next)
@@ -330,6 +388,46 @@ class _TDLambda:
         delta = reward + gk * target - self._qlist(s)[a]
         self._count(s.key, a)
         self._learn(s, a, delta, decay)
+
+    def act_and_update(self, s, a: int, reward: float, s_next, k: int = 1) -> int:
+        """``a_next = act(s_next)``, then ``update(s, a, reward, s_next, a_next, k)``; returns ``a_next``.
+
+        The same random draws, weights, traces and counters as the two calls (a strategy that lets
+        the agent choose alone, Multi-IQL, lets the runner make them one); a linear learner does both
+        in one kernel call (:func:`learners.kernels.act_update`), breaking a tie of greedy actions
+        here as ``act`` does (only a tie of +0.0 with -0.0, or a NaN, goes through ``act``'s Python lines).
+        """
+        if not (self.linear and self._fused):
+            a_next = self.act(s_next, explore=True)
+            self.update(s, a, reward, s_next, a_next, k)
+            return a_next
+        a_next = self._random_action() if self._random() < self.epsilon else -1     # -1: greedy, in the kernel
+        if not (0 <= a < self.n_actions):
+            self._check_action(a, "a")
+        if k < 1:
+            raise ValueError(f"k must be an int >= 1 (cycles since the previous decision), got {k}")
+        gk = self.gamma if k == 1 else self.gamma ** k
+        row = self._m.get(s.key)                # self._count(s.key, a)
+        if row is None:
+            row = self._m[s.key] = [0] * self.n_actions
+        row[a] += 1
+        self._qc_state = None
+        t0, t1 = self._t0, self._t1
+        if t1 + len(s.tiles) > len(self._tidx):
+            t0, t1 = self._reserve(len(s.tiles))
+        kernels = _kernels()
+        args = (reward, gk, self.lam, self._watkins, self._step, self.trace_threshold)
+        a_next, self._t0, self._t1 = kernels.act_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1,
+                                                        s.tiles, a, s_next.tiles, a_next, *args)
+        if a_next >= 0:
+            return a_next
+        if a_next != -1:                       # tied in s_next, the update made: the tie broken as act breaks it
+            return self._break_tie(a_next, s_next, True)
+        a_next = self._greedy(self._qlist(s_next), True)     # NaN or a signed-zero tie: act's Python lines,
+        self._qc_state = None                                # then the update
+        self._t0, self._t1 = kernels.td_update(self.weights, self._wflat, self._tidx, self._tcoef, t0, t1, s.tiles,
+                                               a, s_next.tiles, a_next, *args)
+        return a_next
 
     def update_terminal(self, s, a: int, reward: float, k: int = 1) -> None:
         """The last step of an episode: delta = reward - Q(s, a); traces are cleared."""
@@ -474,5 +572,4 @@ def from_state_dict(state: dict, rng: np.random.Generator | None = None, where: 
         raise ValueError(f"{where}: m_rows shape {mrows.shape} does not match ({len(mkeys)}, {n_actions})")
     for k, row in zip(mkeys, mrows.tolist()):
         agent._m[k] = row
-        agent._n[k] = sum(row)
     return agent

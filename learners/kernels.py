@@ -10,12 +10,18 @@ are the same:
   first (numpy's ``take(...).sum(axis=0)`` reduces the rows in that order);
 - :func:`trace_step`: the new visit's entries appended to the trace buffer, ``w[idx] += step * coef``
   entry by entry in buffer order (``np.add.at``), then the decay of the coefficients and the count
-  of entries that fell below the threshold.
+  of entries that fell below the threshold;
+- :func:`td_update`: a linear learner's whole ``update`` (Q(s', .), Q(s, a), the target, Watkins' cut,
+  delta, then :func:`trace_step`), the Python lines of :meth:`learners.agents._TDLambda.update`;
+- :func:`greedy`: the argmax of Q(s, .), the tied actions as a bit mask;
+- :func:`act_update`: :func:`greedy` then :func:`td_update` in one call (``act`` then ``update``).
 
 Imported on first use, so that importing the toolkit does not load numba.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -80,16 +86,128 @@ def trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_actions, step, decay, thr)
         tidx[end] = tiles[j] * n_actions + a
         coef[end] = 1.0
         end += 1
+    if decay == 0.0:
+        for i in range(t0, end):
+            wflat[tidx[i]] += step * coef[i]
+        return 0
+    # one pass: each entry's add (in buffer order, with its coefficient before the decay), then its decay;
+    # the entries below thr after the decay are a prefix (the coefficients are non-decreasing)
+    dead = 0
+    alive = False
     for i in range(t0, end):
         wflat[tidx[i]] += step * coef[i]
-    if decay == 0.0:
-        return 0
-    for i in range(t0, end):
-        coef[i] *= decay
-    dead = 0
-    for i in range(t0, end):
-        if coef[i] < thr:
-            dead += 1
-        else:
-            break
+        c = coef[i] * decay
+        coef[i] = c
+        if not alive:
+            if c < thr:
+                dead += 1
+            else:
+                alive = True
     return dead
+
+
+@njit(cache=True)
+def td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+              step_size, thr):
+    """One linear TD(lambda) step of :meth:`learners.agents._TDLambda.update`, its Python lines in one call.
+
+    ``Q(s', .)`` and ``Q(s, a)`` as :func:`q_sum` adds them (tile order from the first);
+    ``target = max_b Q(s', b)`` (Python's ``max``: the first maximal value) when ``watkins``, else
+    ``Q(s', a_next)``; ``decay = gk * lam``, 0 (Watkins' cut) when ``Q(s', a_next) < target``;
+    ``delta = reward + gk * target - Q(s, a)``; then :func:`trace_step` with ``step_size * delta``
+    on the live entries ``t0 .. t1`` (the buffers have room for the new ones). Returns the live
+    entries after it, ``(t0, t1)``: the ones below ``thr`` dropped, none left after a cut.
+    """
+    n_a = weights.shape[1]
+    first = tiles_next[0]
+    q_an = weights[first, a_next]
+    for t in range(1, len(tiles_next)):
+        q_an += weights[tiles_next[t], a_next]
+    decay = gk * lam
+    if watkins:
+        target = weights[first, 0]
+        for t in range(1, len(tiles_next)):
+            target += weights[tiles_next[t], 0]
+        for b in range(1, n_a):
+            v = weights[first, b]
+            for t in range(1, len(tiles_next)):
+                v += weights[tiles_next[t], b]
+            if v > target:
+                target = v
+        if q_an != target:
+            decay = 0.0
+    else:
+        target = q_an
+    q_sa = weights[tiles[0], a]
+    for t in range(1, len(tiles)):
+        q_sa += weights[tiles[t], a]
+    delta = reward + gk * target - q_sa
+    dead = trace_step(wflat, tidx, coef, t0, t1, tiles, a, n_a, step_size * delta, decay, thr)
+    t1 += len(tiles)
+    t0 += dead
+    if decay == 0.0 or t0 == t1:
+        return 0, 0
+    return t0, t1
+
+
+@njit(cache=True)
+def _argmax(weights, tiles):
+    """``(best, mask, same)`` of ``Q(s, .)`` (:func:`q_sum`'s sums): the first largest action, the bit mask of
+    the actions equal to it, and whether those are all the same double (False when +0.0 and -0.0 tie);
+    ``best = -1`` when a value is NaN or there are more than 62 actions."""
+    n_a = weights.shape[1]
+    if n_a > 62:
+        return -1, 0, False
+    best = -1
+    top = 0.0
+    mask = 0
+    same = True
+    first = tiles[0]
+    for b in range(n_a):
+        v = weights[first, b]
+        for t in range(1, len(tiles)):
+            v += weights[tiles[t], b]
+        if v != v:
+            return -1, 0, False
+        if best < 0 or v > top:
+            best, top, mask, same = b, v, 1 << b, True
+        elif v == top:
+            mask |= 1 << b
+            if math.copysign(1.0, v) != math.copysign(1.0, top):
+                same = False
+    return best, mask, same
+
+
+@njit(cache=True)
+def greedy(weights, tiles):
+    """The greedy action on ``Q(s, .)`` (:func:`q_sum`'s sums): the unique largest ``a``, or ``-mask`` when
+    several tie for the largest (bit ``b`` of ``mask`` set for each tied ``b``; the caller breaks the tie),
+    or -1 when a value is NaN or there are more than 62 actions (the caller uses the Python list)."""
+    best, mask, _ = _argmax(weights, tiles)
+    if best < 0 or mask == 1 << best:
+        return best
+    return -mask
+
+
+@njit(cache=True)
+def act_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, a_next, reward, gk, lam, watkins,
+               step_size, thr):
+    """:func:`td_update` with ``a_next`` the greedy action in ``s'`` when ``a_next < 0`` (:func:`greedy`, on the
+    weights before the update). Returns ``(a_next, t0, t1)``.
+
+    When several actions tie for the largest ``Q(s', .)`` the update is the same whichever of them is
+    taken (``a_next`` enters only through ``Q(s', a_next)``, equal for all of them, and Watkins' cut,
+    which none of them makes), so it is made and ``-mask`` returned for the caller to pick one;
+    unless the tied values differ in the sign of a zero, or one is NaN: then nothing is updated and
+    -1 returned (``t0, t1`` as given), for the caller to do it.
+    """
+    if a_next < 0:
+        best, mask, same = _argmax(weights, tiles_next)
+        if best < 0 or not same:
+            return -1, t0, t1
+        a_next = best if mask == 1 << best else -mask
+    else:
+        best = a_next
+    t0, t1 = td_update(weights, wflat, tidx, coef, t0, t1, tiles, a, tiles_next, best, reward, gk, lam, watkins,
+                       step_size, thr)
+    return a_next, t0, t1

@@ -34,6 +34,9 @@ RANGE_TOLERANCE = 1e-9
 """Observations may exceed ``[low, high]`` by this much (float rounding); they are clipped."""
 
 _MASK64 = (1 << 64) - 1
+#: the dtype of native float64 arrays (a singleton: ``a.dtype is _F64`` is the quick form of ``a.dtype == np.float64``
+#: for them; another float64 dtype object only takes the slower path)
+_F64 = np.dtype(np.float64)
 
 
 _KERNELS = None
@@ -153,7 +156,7 @@ class Tabular:
                 raise ValueError(f"Tabular expects {self.n_dims} values, got {x.shape[0]}")
             key = tuple(x.tolist())
             return State(key, (int_tuple_hash(key),))
-        if type(obs) is np.ndarray and obs.dtype == np.float64:
+        if type(obs) is np.ndarray and obs.dtype is _F64:
             raw = obs.tobytes()
             cached = self._cache.get(raw)
             if cached is not None:
@@ -270,7 +273,15 @@ class TileCoding:
     8 B * 2**16 * 5 = 2.6 MB for the defaults and 5 actions.
     ``n_dims=None`` fixes the dimension from the first observation encoded.
     ``key = tiles`` = the tuple of the ``n_tilings`` ids (tiling order).
+
+    Encoded float64 observations are memoised by their bytes (at most :attr:`CACHE_SIZE`; the
+    first seen are kept): a grid domain's observations repeat (Predator-Prey on the 5 x 5 torus
+    has 255,024 per predator), and the same observation gives the same State object, so the
+    learners' counters find their key by identity.
     """
+
+    #: at most this many encoded observations are memoised (a float64 observation's bytes -> State)
+    CACHE_SIZE = 1 << 18
 
     def __init__(self, n_dims: int | None, n_tilings: int = 8, tile_width: float = 0.5, low: float = -1.0,
                  high: float = 1.0, memory_size: int = 2 ** 16):
@@ -285,12 +296,15 @@ class TileCoding:
         self.n_features = self.memory_size
         self.n_active = self.n_tilings
         self.n_dims = None
+        self._shape = None                         # (n_dims,) once known
+        self._cache: dict[bytes, State] = {}
         if n_dims is not None:
             self._setup(_check_positive_int("n_dims", n_dims))
 
     def _setup(self, n_dims: int) -> None:
         """Fix the observation length (at construction, or from the first observation)."""
         self.n_dims = n_dims
+        self._shape = (n_dims,)
         T, D = self.n_tilings, n_dims
         self._scale = T / self.tile_width
         self._disp = (np.arange(T, dtype=np.int64)[:, None] * (2 * np.arange(D, dtype=np.int64) + 1)[None, :])
@@ -306,6 +320,9 @@ class TileCoding:
         self._s32 = np.uint64(32)
         self._ids = np.empty(T, dtype=np.int64)
         self._shift_arg = -1 if self._shift is None else self._shift
+        # the arguments of kernels.tile_ids after x
+        self._args = (self.low, self.high, self._scale, self._disp, self._shift_arg, self.n_tilings, self._mult,
+                      self._tiling_term, self._mem, self._ids)
 
     @property
     def spec(self) -> dict:
@@ -327,26 +344,33 @@ class TileCoding:
 
     def encode(self, obs) -> State:
         """Observation (``n_dims`` floats in [low, high]) -> ``State(tiles, tiles)``."""
-        if type(obs) is np.ndarray and obs.shape == (self.n_dims,) and obs.dtype == np.float64:
-            x = obs
-        else:
-            if self.n_dims is None:
-                shape = np.shape(obs)
-                if len(shape) != 1 or shape[0] < 1:
-                    raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
-                self._setup(shape[0])
-            x = _float_vector(obs, self.n_dims, "TileCoding")
-        lo, hi = self.low, self.high
-        ids = self._ids
+        if type(obs) is np.ndarray and obs.dtype is _F64 and obs.shape == self._shape:
+            raw = obs.tobytes()
+            cached = self._cache.get(raw)
+            if cached is not None:
+                return cached
+            state = self._encode(obs)
+            if len(self._cache) < self.CACHE_SIZE:
+                self._cache[raw] = state
+            return state
+        if self.n_dims is None:
+            shape = np.shape(obs)
+            if len(shape) != 1 or shape[0] < 1:
+                raise ValueError(f"TileCoding expects a 1-D observation, got shape {shape}")
+            self._setup(shape[0])
+        return self._encode(_float_vector(obs, self.n_dims, "TileCoding"))
+
+    def _encode(self, x: np.ndarray) -> State:
+        """:meth:`encode` of a float64 vector of the right shape, not memoised."""
+        args = self._args
         tile_ids = _kernels().tile_ids
-        args = (lo, hi, self._scale, self._disp, self._shift_arg, self.n_tilings, self._mult, self._tiling_term,
-                self._mem, ids)
         if not tile_ids(x, *args):                # a value outside [low, high], or NaN: nothing was written
+            lo, hi = self.low, self.high
             for d, v in enumerate(x.tolist()):
                 if not (lo - RANGE_TOLERANCE <= v <= hi + RANGE_TOLERANCE):
                     raise _range_error(d, v, lo, hi)
             tile_ids(np.clip(x, lo, hi), *args)
-        t = tuple(ids.tolist())
+        t = tuple(self._ids.tolist())
         return State(t, t)
 
     def tile_ids_reference(self, obs) -> tuple:
