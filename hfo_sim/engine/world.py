@@ -118,30 +118,22 @@ def tackle_penalty(p):
 
 
 @kernel
-def nearest_to_ball(f, k, opponents):
-    """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none."""
+def nearest_to_ball(f, k, opponents, skip_tackling=False):
+    """The slot of k's teammate (not k) or opponent nearest the ball (first of equals), -1 if none.
+
+    ``skip_tackling`` leaves out the players :func:`is_tackling` flags (check_player_kickable's walk).
+    """
     best = -1
     best_d2 = 0.0
     for j in range(f.pl.shape[0]):
-        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)):
-            d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
-            if best < 0 or d2 < best_d2:
-                best = j
-                best_d2 = d2
-    return best
-
-
-@kernel
-def _nearest_untackling_to_ball(f, k, opponents):
-    """check_player_kickable's candidate: the nearest to the ball of k's teammates or opponents not tackling."""
-    best = -1
-    best_d2 = 0.0
-    for j in range(f.pl.shape[0]):
-        if (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)) and not is_tackling(f.pl[j]):
-            d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
-            if best < 0 or d2 < best_d2:
-                best = j
-                best_d2 = d2
+        if not (is_opponent(f, k, j) if opponents else is_teammate(f, k, j)):
+            continue
+        if skip_tackling and is_tackling(f.pl[j]):
+            continue
+        d2 = (f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2
+        if best < 0 or d2 < best_d2:
+            best = j
+            best_d2 = d2
     return best
 
 
@@ -153,7 +145,7 @@ def exist_kickable_teammate(f, k):
     and players not seen lately (never under fullstate), and answers for the first one
     left: distance to the ball < kickable_area (1.085 m, strict), no buffer.
     """
-    j = _nearest_untackling_to_ball(f, k, False)
+    j = nearest_to_ball(f, k, False, True)
     if j < 0:
         return False
     d = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
@@ -167,7 +159,7 @@ def exist_kickable_opponent(f, k):
     Kickable if its distance to the ball < kickable_area + min(0.25, 0.02 * ball distance
     from self) + min(0.25, 0.02 * its distance from self) (strict).
     """
-    j = _nearest_untackling_to_ball(f, k, True)
+    j = nearest_to_ball(f, k, True, True)
     if j < 0:
         return False
     p = f.pl[k]
