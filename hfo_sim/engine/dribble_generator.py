@@ -28,8 +28,9 @@ Ported (LARG/HFO src/chain_action/short_dribble_generator.cpp unless noted):
 Left out: ``simulateDashes`` (the "nokickDribble", disabled in the source by ``#if 0``).
 
 Fullstate simplifications: opponents' posCount = bodyCount = 0 (so the turn count is always
-predicted and the posCount bonus is 0), nobody is tackling (no tackle command in the engine),
-the kicker is never frozen. Keepaway mode is off in HFO, so the pitch limits are 51.5 x 33.
+predicted and the posCount bonus is 0); a tackling opponent (the fullstate's tackle flag,
+:func:`hfo_sim.engine.world.is_tackling`) gets checkOpponent's bonus of -5; the kicker is never
+frozen (a frozen player sends no command). Keepaway mode is off in HFO, so the pitch limits are 51.5 x 33.
 
 Units: metres, m/cycle, degrees.
 """

@@ -90,8 +90,8 @@ EFFORT_INC = 0.01
 STAMINA_CAPACITY = 130600.0
 
 # --- tackle (tackle_dist, tackle_back_dist, tackle_width, tackle_exponent) ------------------------
-# HFO's players never tackle; librcsc's kick and hold actions still judge whether an
-# opponent could (the tackle success probability 1 - (|x|/dist)**6 - (|y|/width)**6)
+# the server's tackle (server.py) and the agents' judgement of whether an opponent could
+# tackle (librcsc's kick and hold actions; tackle success probability 1 - (|x|/dist)**6 - (|y|/width)**6)
 TACKLE_DIST = 2.0
 TACKLE_BACK_DIST = 0.0            # [12.0.0] 0.5 -> 0.0: no tackle behind the body
 TACKLE_WIDTH = 1.25
