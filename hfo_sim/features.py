@@ -1,8 +1,9 @@
 """The six high-level HFO features of an attacker (docs/hfo.md, "The six features"): the one implementation.
 
-:func:`hfo_features` computes them for one attacker at a decision point (the simulator's
-``observation``); :func:`hfo_features_batch` for every attacker in every cycle of a recorded
-episode at once (the recorder), with the same formulas vectorised.
+:func:`features_into`, a numba kernel, computes them for one attacker: the simulator's
+``observation`` calls it on the field's own arrays, :func:`hfo_features` (one attacker,
+checked arguments) and :func:`hfo_features_batch` (every attacker in every cycle of a
+recorded episode, for the recorder) call the same kernel, so all three give the same bits.
 
 These are the "high-level feature set" of the HFO platform (Hausknecht et al.,
 "Half Field Offense: An Environment for Multiagent Learning and Ad Hoc
@@ -49,9 +50,10 @@ import numpy as np
 
 from hfo_sim.checks import is_int
 from hfo_sim.constants import GOAL_HALF_WIDTH, KICKABLE_DISTANCE, MAX_R, PITCH_HALF_LENGTH
+from hfo_sim.engine.jit import alloc_kernel, kernel
 
-__all__ = ["FEATURE_NAMES", "N_FEATURES", "OPPONENT_BLOCK_HALF_WIDTH", "goal_opening_angle", "hfo_features",
-           "hfo_features_batch"]
+__all__ = ["FEATURE_NAMES", "N_FEATURES", "OPPONENT_BLOCK_HALF_WIDTH", "features_into", "goal_opening_angle",
+           "hfo_features", "hfo_features_batch"]
 
 FEATURE_NAMES = (
     "able_to_kick",
@@ -76,13 +78,19 @@ _INV_PI = 1.0 / math.pi
 _INV_PI2 = 2.0 / math.pi
 
 
-def _wrap(a: float) -> float:
+@kernel
+def _wrap(a):
     """Angle a (radians) wrapped into [-pi, pi)."""
     return (a + _PI) % _TWO_PI - _PI
 
 
-def _opening(x: float, y: float, opp: list) -> float:
-    """Widest free angle (radians, [0, pi]) of the goal mouth seen from (x, y); opp: list of (ox, oy)."""
+@kernel
+def _opening(x, y, ox, oy, gaps, spare):
+    """Widest free angle (radians, [0, pi]) of the goal mouth seen from (x, y).
+
+    ox, oy: the m opponents' coordinates (m); gaps, spare: scratch of shape (m + 1, 2)
+    (each opponent splits at most one free interval in two).
+    """
     dx = _GX - x
     if dx == 0.0 and -_GW < y < _GW:
         ref = 0.0                      # on the mouth: face into the goal
@@ -94,54 +102,122 @@ def _opening(x: float, y: float, opp: list) -> float:
         lo, hi = a, b
     else:
         lo, hi = b, a
-    if not opp:
+    m = ox.shape[0]
+    if m == 0:
         w = hi - lo
         return w if w < _PI else _PI
     mid = 0.5 * (lo + hi)
-    gaps = [(lo, hi)]
-    for ox, oy in opp:
-        ex = ox - x
-        ey = oy - y
-        d = math.hypot(ex, ey)
-        h = math.atan2(_H, d)
+    gaps[0, 0] = lo
+    gaps[0, 1] = hi
+    n_gaps = 1
+    for j in range(m):
+        ex = ox[j] - x
+        ey = oy[j] - y
+        h = math.atan2(_H, math.hypot(ex, ey))
         # bearing relative to ref, wrapped around the interval's middle (no wrap at +-pi)
         rb = mid + _wrap(math.atan2(ey, ex) - ref - mid)
         b_lo = rb - h
         b_hi = rb + h
         if b_hi <= lo or b_lo >= hi:
             continue
-        new = []
-        for g_lo, g_hi in gaps:
+        n_new = 0
+        for g in range(n_gaps):
+            g_lo = gaps[g, 0]
+            g_hi = gaps[g, 1]
             if b_hi <= g_lo or b_lo >= g_hi:
-                new.append((g_lo, g_hi))
+                spare[n_new, 0] = g_lo
+                spare[n_new, 1] = g_hi
+                n_new += 1
                 continue
             if b_lo > g_lo:
-                new.append((g_lo, b_lo))
+                spare[n_new, 0] = g_lo
+                spare[n_new, 1] = b_lo
+                n_new += 1
             if b_hi < g_hi:
-                new.append((b_hi, g_hi))
-        gaps = new
-        if not gaps:
+                spare[n_new, 0] = b_hi
+                spare[n_new, 1] = g_hi
+                n_new += 1
+        gaps, spare = spare, gaps
+        n_gaps = n_new
+        if n_gaps == 0:
             return 0.0
     best = 0.0
-    for g_lo, g_hi in gaps:
-        w = g_hi - g_lo
+    for g in range(n_gaps):
+        w = gaps[g, 1] - gaps[g, 0]
         if w > best:
             best = w
     return best if best < _PI else _PI
 
 
-def _opponent_list(opponents) -> list:
+@kernel
+def features_into(i, n, xs, ys, kickable, out, gaps, spare):
+    """The six features of attacker ``i`` into ``out`` (6,): the one implementation.
+
+    xs, ys: coordinates (m) of the n attackers (entries 0..n-1) followed by the
+    opponents; kickable: whether attacker i can kick; gaps, spare: scratch of shape
+    (number of opponents + 1, 2). Teammates at equal distance keep their index order.
+    """
+    x = xs[i]
+    y = ys[i]
+    ox = xs[n:]
+    oy = ys[n:]
+    dx = _GX - x
+    out[0] = 1.0 if kickable else -1.0
+    v = math.hypot(dx, y) * _INV_MAX_R2 - 1.0
+    out[1] = v if v < 1.0 else 1.0
+    out[2] = math.atan2(-y, dx) * _INV_PI       # atan2 in [-pi, pi]: already in [-1, 1]
+    out[3] = _opening(x, y, ox, oy, gaps, spare) * _INV_PI2 - 1.0
+    if n == 1:
+        out[4] = -1.0
+        out[5] = -1.0
+        return
+    near = -1
+    far = -1
+    d_near = math.inf
+    d_far = -1.0
+    for j in range(n):
+        if j == i:
+            continue
+        d = (xs[j] - x) * (xs[j] - x) + (ys[j] - y) * (ys[j] - y)
+        if d < d_near:
+            d_near = d
+            near = j
+        if d >= d_far:
+            d_far = d
+            far = j
+    out[4] = _opening(xs[near], ys[near], ox, oy, gaps, spare) * _INV_PI2 - 1.0
+    out[5] = out[4] if far == near else _opening(xs[far], ys[far], ox, oy, gaps, spare) * _INV_PI2 - 1.0
+
+
+@alloc_kernel
+def _opening_alloc(x, y, ox, oy):
+    m = ox.shape[0]
+    return _opening(x, y, ox, oy, np.empty((m + 1, 2)), np.empty((m + 1, 2)))
+
+
+@alloc_kernel
+def _features_table(xs, ys, kickable, n, out):
+    """features_into for every cycle t and attacker i: xs, ys (T, m), kickable (T, n), out (T, n, 6)."""
+    m = xs.shape[1] - n
+    gaps = np.empty((m + 1, 2))
+    spare = np.empty((m + 1, 2))
+    for t in range(xs.shape[0]):
+        for i in range(n):
+            features_into(i, n, xs[t], ys[t], kickable[t, i], out[t, i], gaps, spare)
+
+
+def _opponent_array(opponents) -> np.ndarray:
     if isinstance(opponents, np.ndarray):
         if opponents.ndim != 2 or opponents.shape[1] != 2:
             raise ValueError(f"opponents must have shape (m, 2), got {opponents.shape}")
-        return opponents.tolist()
+        return opponents.astype(np.float64, copy=False)
     try:
         opp = [(float(p[0]), float(p[1])) for p in opponents]
         if any(len(p) != 2 for p in opponents):
             raise ValueError
     except (TypeError, ValueError, IndexError):
         raise ValueError("opponents must be an (m, 2) array of positions (x, y) in metres") from None
-    return opp
+    return np.array(opp, dtype=np.float64).reshape(-1, 2)
 
 
 def goal_opening_angle(x: float, y: float, opponents: np.ndarray) -> float:
@@ -155,7 +231,8 @@ def goal_opening_angle(x: float, y: float, opponents: np.ndarray) -> float:
     y = float(y)
     if not (math.isfinite(x) and math.isfinite(y)):
         raise ValueError(f"position must be finite, got ({x}, {y})")
-    return _opening(x, y, _opponent_list(opponents))
+    opp = _opponent_array(opponents)
+    return _opening_alloc(x, y, np.ascontiguousarray(opp[:, 0]), np.ascontiguousarray(opp[:, 1]))
 
 
 def hfo_features(self_i: int, attackers: np.ndarray, kickable: bool, opponents: np.ndarray,
@@ -165,10 +242,11 @@ def hfo_features(self_i: int, attackers: np.ndarray, kickable: bool, opponents: 
     attackers: (n, 2) positions (m) of all attackers, self is row ``self_i``;
     kickable: whether the ball is within this attacker's kickable distance;
     opponents: (m, 2) positions of the defenders (the keeper).
-    ``out``: optional float64 array of shape (6,) to fill (no allocation); returned.
+    ``out``: optional float64 array of shape (6,) to fill; returned.
     Order: able_to_kick, goal_centre_proximity, goal_centre_angle,
     goal_opening_angle, teammate1 (nearest), teammate2 (farthest) goal opening angle;
-    a missing teammate's value is -1.
+    a missing teammate's value is -1. (The simulator calls :func:`features_into`
+    on its own arrays.)
     """
     if not isinstance(attackers, np.ndarray) or attackers.ndim != 2 or attackers.shape[1] != 2:
         raise ValueError(f"attackers must be an (n, 2) array of positions, got "
@@ -180,115 +258,24 @@ def hfo_features(self_i: int, attackers: np.ndarray, kickable: bool, opponents: 
         out = np.empty(N_FEATURES, dtype=np.float64)
     elif not isinstance(out, np.ndarray) or out.shape != (N_FEATURES,) or out.dtype != np.float64:
         raise ValueError("out must be a float64 array of shape (6,)")
-    opp = _opponent_list(opponents)
-    pos = attackers.tolist()
-    x, y = pos[self_i]
-    dx = _GX - x
-    out[0] = 1.0 if kickable else -1.0
-    v = math.hypot(dx, y) * _INV_MAX_R2 - 1.0
-    out[1] = v if v < 1.0 else 1.0
-    out[2] = math.atan2(-y, dx) * _INV_PI       # atan2 in [-pi, pi]: already in [-1, 1]
-    out[3] = _opening(x, y, opp) * _INV_PI2 - 1.0
-    if n == 1:
-        out[4] = -1.0
-        out[5] = -1.0
-    elif n == 2:
-        tx, ty = pos[1 - self_i]
-        out[4] = out[5] = _opening(tx, ty, opp) * _INV_PI2 - 1.0
-    else:
-        near = far = -1
-        d_near = math.inf
-        d_far = -1.0
-        for j in range(n):
-            if j == self_i:
-                continue
-            tx, ty = pos[j]
-            d = (tx - x) * (tx - x) + (ty - y) * (ty - y)
-            if d < d_near:
-                d_near, near = d, j
-            if d >= d_far:
-                d_far, far = d, j
-        tx, ty = pos[near]
-        out[4] = _opening(tx, ty, opp) * _INV_PI2 - 1.0
-        tx, ty = pos[far]
-        out[5] = _opening(tx, ty, opp) * _INV_PI2 - 1.0
+    opp = _opponent_array(opponents)
+    xs = np.concatenate([attackers[:, 0], opp[:, 0]]).astype(np.float64, copy=False)
+    ys = np.concatenate([attackers[:, 1], opp[:, 1]]).astype(np.float64, copy=False)
+    m = opp.shape[0]
+    features_into(int(self_i), n, xs, ys, bool(kickable), out, np.empty((m + 1, 2)), np.empty((m + 1, 2)))
     return out
 
 
-# --------------------------------------------------------------------------- batch: a whole episode
-def _wrap_array(a: np.ndarray) -> np.ndarray:
-    """:func:`_wrap` element-wise."""
-    return np.remainder(a + _PI, _TWO_PI) - _PI
-
-
-def _opening_one(x: np.ndarray, y: np.ndarray, ox: np.ndarray, oy: np.ndarray) -> np.ndarray:
-    """:func:`_opening` with exactly one opponent, element-wise (radians).
-
-    The same steps as the scalar code: the post-to-post interval measured from the
-    direction of the goal centre, the opponent's bearing +- atan2(0.5425, distance)
-    cut out of it, the widest remaining gap, at most pi.
-    """
-    gx, gw = _GX, _GW
-    x, y, ox, oy = np.broadcast_arrays(x, y, ox, oy)
-    dx = gx - x
-    on_mouth = (dx == 0.0) & (-gw < y) & (y < gw)
-    ref = np.where(on_mouth, 0.0, np.arctan2(-y, dx))
-    a = _wrap_array(np.arctan2(gw - y, dx) - ref)
-    b = _wrap_array(np.arctan2(-gw - y, dx) - ref)
-    lo = np.where(a < b, a, b)
-    hi = np.where(a < b, b, a)
-    mid = 0.5 * (lo + hi)
-    ex = ox - x
-    ey = oy - y
-    h = np.arctan2(_H, np.hypot(ex, ey))
-    rb = mid + _wrap_array(np.arctan2(ey, ex) - ref - mid)
-    b_lo = rb - h
-    b_hi = rb + h
-    free = (b_hi <= lo) | (b_lo >= hi)
-    left = np.where(b_lo > lo, b_lo - lo, 0.0)
-    right = np.where(b_hi < hi, hi - b_hi, 0.0)
-    best = np.where(free, hi - lo, np.maximum(left, right))
-    return np.minimum(best, _PI)
-
-
+# --------------------------------------------------------------------------- a whole episode
 def hfo_features_batch(att: np.ndarray, kickable: np.ndarray, opponents: np.ndarray) -> np.ndarray:
     """The six features of every attacker in every one of T cycles, shape (T, n, 6) (a recorded episode).
 
     att: (T, n, 2) attacker positions (m); kickable: (T, n) bool; opponents: (T, k, 2).
-    The values of :func:`hfo_features` row by row (to rounding: the tests check 1e-12), but
-    each attacker's goal opening angle is computed once per cycle and reused as a teammate
-    feature of the others, and everything is vectorised over the cycles (with one opponent,
-    HFO's keeper; more opponents use the scalar opening code).
+    Row [t, i] is exactly :func:`hfo_features` of attacker i at cycle t (the same kernel).
     """
     T, n = att.shape[:2]
-    x = att[..., 0]
-    y = att[..., 1]
-    if opponents.shape[1] == 1:              # HFO's one keeper: vectorised
-        opening = _opening_one(x, y, opponents[:, :1, 0], opponents[:, :1, 1])
-    else:
-        opening = np.empty((T, n))
-        for t in range(T):
-            opp = opponents[t]
-            for j in range(n):
-                opening[t, j] = goal_opening_angle(x[t, j], y[t, j], opp)
-    f = np.empty((T, n, N_FEATURES))
-    dx = _GX - x
-    f[..., 0] = np.where(kickable, 1.0, -1.0)
-    f[..., 1] = np.minimum(np.hypot(dx, y) * _INV_MAX_R2 - 1.0, 1.0)
-    f[..., 2] = np.arctan2(-y, dx) * _INV_PI
-    norm = opening * _INV_PI2 - 1.0
-    f[..., 3] = norm
-    if n == 1:
-        f[..., 4] = -1.0
-        f[..., 5] = -1.0
-        return f
-    ex = x[:, None, :] - x[:, :, None]          # [t, i, j] = x_j - x_i
-    ey = y[:, None, :] - y[:, :, None]
-    d = ex * ex + ey * ey
-    eye = np.eye(n, dtype=bool)[None]
-    near = np.where(eye, np.inf, d).argmin(axis=2)                    # first of the nearest
-    far = n - 1 - np.where(eye, -1.0, d)[:, :, ::-1].argmax(axis=2)   # last of the farthest
-    rows = np.arange(T)[:, None]
-    f[..., 4] = norm[rows, near]
-    f[..., 5] = norm[rows, far]
-    return f
+    xs = np.ascontiguousarray(np.concatenate([att[..., 0], opponents[..., 0]], axis=1), dtype=np.float64)
+    ys = np.ascontiguousarray(np.concatenate([att[..., 1], opponents[..., 1]], axis=1), dtype=np.float64)
+    out = np.empty((T, n, N_FEATURES))
+    _features_table(xs, ys, np.ascontiguousarray(kickable, dtype=np.bool_), n, out)
+    return out

@@ -55,7 +55,7 @@ from hfo_sim.engine.rng import seed_stream
 from hfo_sim.engine.server import server_cycle
 from hfo_sim.engine.state import Batch
 from hfo_sim.engine.trial import reset_field
-from hfo_sim.features import hfo_features
+from hfo_sim.features import N_FEATURES, features_into
 from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, check_command, keeper_name
 
 __all__ = ["HFOGame", "KeeperError", "MACRO_KICKS", "step_games"]
@@ -65,6 +65,7 @@ MACRO_KICKS = {Action.SHOOT: 3, Action.PASS_NEAR: 2, Action.PASS_FAR: 2, Action.
 _ACTIONS = tuple(Action)
 _MOVE = int(Action.MOVE)
 _DECISIONS = ("cycle", "macro")
+_KICKABLE2 = EP.SELF_KICKABLE_AREA ** 2
 MAX_RUN_CYCLES = 10_000          # cycles one step may run without a decision (a trial ends long before)
 
 
@@ -125,9 +126,15 @@ class HFOGame:
         self._batch, self._mirror, self._index = _field
         b = self._index
         self._pl = self._batch.players[b]
+        self._px = self._pl["x"]                 # views of the players' coordinates (the features' input)
+        self._py = self._pl["y"]
+        self._gaps = np.empty((len(self._pl) - n + 1, 2))    # the features' scratch (hfo_sim.features)
+        self._spare = np.empty((len(self._pl) - n + 1, 2))
         self._fresh = self._pl.copy()
         self.warm_start()
         self._ball = self._batch.ball[b:b + 1]
+        self._bxv = self._ball["x"]
+        self._byv = self._ball["y"]
         self._game = self._batch.game[b:b + 1]
         self._f = self._batch.field(b)
         self._m = self._mirror.field(b)
@@ -217,7 +224,7 @@ class HFOGame:
     @property
     def kick_ok(self) -> np.ndarray:
         d2 = (self._pl["x"] - self.bx) ** 2 + (self._pl["y"] - self.by) ** 2
-        return d2 <= EP.SELF_KICKABLE_AREA ** 2
+        return d2 <= _KICKABLE2
 
     @property
     def current_action(self) -> list:
@@ -347,10 +354,12 @@ class HFOGame:
 
     # --------------------------------------------------------------- queries
     def kickable(self, i: int) -> bool:
-        """Whether attacker i can kick the ball (within 1.03 m, centre to centre)."""
+        """Whether attacker i can kick the ball (within 1.03 m, centre to centre): ``kick_ok[i]``."""
         if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < self.n_agents:
             raise ValueError(f"attacker index must be an int in [0, {self.n_agents - 1}], got {i!r}")
-        return bool(self.kick_ok[i])
+        dx = float(self._px[i]) - float(self._bxv[0])
+        dy = float(self._py[i]) - float(self._byv[0])
+        return dx * dx + dy * dy <= _KICKABLE2
 
     def _engine_deciders(self) -> list[int]:
         t = int(self._game["time"][0])
@@ -384,10 +393,9 @@ class HFOGame:
     def observation(self, i: int) -> np.ndarray:
         """The six HFO features of attacker i (hfo_sim.features), float64 in [-1, 1], a fresh array."""
         kick = self.kickable(i)
-        n = self.n_agents
-        att = np.column_stack([self._pl["x"][:n], self._pl["y"][:n]])
-        opp = np.column_stack([self._pl["x"][n:], self._pl["y"][n:]])
-        return hfo_features(i, att, kick, opp)
+        out = np.empty(N_FEATURES)
+        features_into(i, self.n_agents, self._px, self._py, kick, out, self._gaps, self._spare)
+        return out
 
     def state(self) -> dict:
         """Copies of the current state: positions (m), velocities (m/cycle), body directions (deg), cycle, status."""

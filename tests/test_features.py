@@ -174,3 +174,21 @@ def test_goal_opening_angle_bad_input():
         goal_opening_angle(math.nan, 0.0, NO_OPP)
     with pytest.raises(ValueError, match="opponents"):
         goal_opening_angle(40.0, 0.0, np.zeros((1, 3)))
+
+
+def test_the_games_observation_is_hfo_features_of_its_state_bit_for_bit():
+    from hfo_sim.game import HFOGame
+
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 3, 4):
+        game = HFOGame(offense=n, seed=n)
+        for _ in range(3):
+            game.reset()
+            while not game.done:
+                att = np.column_stack([game.px[:n], game.py[:n]])
+                opp = np.column_stack([game.px[n:], game.py[n:]])
+                for i in range(n):
+                    ref = hfo_features(i, att, bool(game.kick_ok[i]), opp)
+                    assert game.kickable(i) == bool(game.kick_ok[i])
+                    assert np.array_equal(game.observation(i), ref), (n, game.episode_cycles, i)
+                game.step([int(a) for a in rng.integers(0, 4, len(game.deciders()))])

@@ -485,14 +485,14 @@ def test_batch_features_equal_hfo_features_every_cycle():
         for t in range(T):
             for i in range(n):
                 ref = hfo_features(i, att[t], bool(ko[t, i]), opp[t])
-                assert table[t, i] == pytest.approx(ref, abs=1e-12), (n, t, i)
-    # two opponents: the scalar opening code
+                assert np.array_equal(table[t, i], ref), (n, t, i)      # the same kernel: the same bits
+    # two opponents
     att = rng.uniform(30, 52.5, (5, 3, 2))
     opp = np.concatenate([rng.uniform(45, 52.5, (5, 2, 1)), rng.uniform(-7, 7, (5, 2, 1))], axis=2)
     table = features_table(att, np.zeros((5, 3), bool), opp)
     for t in range(5):
         for i in range(3):
-            assert table[t, i] == pytest.approx(hfo_features(i, att[t], False, opp[t]), abs=1e-12)
+            assert np.array_equal(table[t, i], hfo_features(i, att[t], False, opp[t]))
 
 
 def test_screenshot_failure_is_one_line_exit_1(all_file, capsys, monkeypatch):
