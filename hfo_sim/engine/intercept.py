@@ -18,6 +18,9 @@ any change (the next cycle, a trial reset, a scene edited by hand) recomputes, s
 reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A
 mirrored field (:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own
 (sharing the real field's would stay correct but recompute at every switch of frame).
+The InterceptInfo list is finished on demand: predictLongStep stops at its first solution
+and :func:`complete_self_cache` adds the ten cycles after it when the list itself is read
+(Body_Intercept, :func:`self_cache_size`); the reach cycles never depend on them.
 
 Fullstate (HFO): every object is seen every cycle, so posCount / seenPosCount / velCount
 are 0 and nobody is a ghost; the branches that depend on them collapse (noted where they
@@ -1135,7 +1138,13 @@ def _predict_final(f, k, max_cycle, info, n):
 
 @kernel
 def _predict_long_step(f, k, max_cycle, save_recovery, info, n):
-    """SelfInterceptV13::predictLongStep: cycles 6.. (or from the ball-line distance), up to 10 past the first hit."""
+    """SelfInterceptV13::predictLongStep: cycles 6.. (or from the ball-line distance), up to 10 past the first hit.
+
+    Stops after the first solution, leaving the 10 cycles after it to
+    :func:`complete_self_cache` (state in ``f.ic[k].long_*``): their entries all come
+    later in the sorted list (each solution's reach is its cycle), so the reach cycles
+    are known without them, and only Body_Intercept reads the whole list.
+    """
     wvx, wvy = _bvel(f, k)
     p = f.pl[k]
     b = f.ball
@@ -1147,9 +1156,24 @@ def _predict_long_step(f, k, max_cycle, save_recovery, info, n):
     dn = P.BALL_DECAY ** (start_cycle - 1)
     bvx = wvx * dn
     bvy = wvy * dn
-    found = False
-    max_loop = max_cycle
-    cycle = start_cycle
+    n, found = _long_step_loop(f, k, start_cycle, max_cycle, max_cycle, save_recovery, False, bx, by, bvx, bvy,
+                               info, n)
+    if not found and save_recovery:
+        n = _predict_final(f, k, max_cycle, info, n)
+    if n == 0:
+        n = _predict_final(f, k, max_cycle, info, n)
+    return n
+
+
+@kernel
+def _long_step_loop(f, k, cycle, max_loop, max_cycle, save_recovery, found, bx, by, bvx, bvy, info, n):
+    """predictLongStep's loop from ``cycle`` (the ball at (bx, by), velocity (bvx, bvy) one cycle before).
+
+    Before the first solution (``found`` false) it returns at that solution, storing where
+    to go on in ``f.ic[k]`` (``long_pending``); after it, it runs to ``max_loop``.
+    Returns (n, found).
+    """
+    p = f.pl[k]
     while cycle < max_loop:
         bx += bvx
         by += bvy
@@ -1167,16 +1191,37 @@ def _predict_long_step(f, k, max_cycle, save_recovery, info, n):
         if n_turn <= cycle:
             ok, n = _can_reach_after_dash(f, k, n_turn, max(0, cycle - n_turn), bx, by, control_area,
                                           save_recovery, dash_angle, back_dash, info, n)
-            if ok:
-                if not found:
-                    max_loop = min(max_cycle, cycle + LONG_EXTRA_CYCLES)
-                found = True
+            if ok and not found:
+                t = f.ic[k]
+                t.long_pending = True
+                t.long_save_recovery = save_recovery
+                t.long_cycle = cycle + 1
+                t.long_max_loop = min(max_cycle, cycle + LONG_EXTRA_CYCLES)
+                t.long_max_cycle = max_cycle
+                t.long_bx = bx
+                t.long_by = by
+                t.long_bvx = bvx
+                t.long_bvy = bvy
+                return n, True
         cycle += 1
-    if not found and save_recovery:
-        n = _predict_final(f, k, max_cycle, info, n)
-    if n == 0:
-        n = _predict_final(f, k, max_cycle, info, n)
-    return n
+    return n, found
+
+
+@kernel
+def complete_self_cache(f, k):
+    """Finish slot k's InterceptInfo list: the cycles predictLongStep left after its first solution, then sort.
+
+    The list is then exactly SelfInterceptV13::predict's (:func:`_predict_long_step`).
+    """
+    t = f.ic[k]
+    if not t.long_pending:
+        return
+    t.long_pending = False
+    info = f.ic_info[k]
+    n, _ = _long_step_loop(f, k, t.long_cycle, t.long_max_loop, t.long_max_cycle, t.long_save_recovery, True,
+                           t.long_bx, t.long_by, t.long_bvx, t.long_bvy, info, t.n_info)
+    _sort_info(info, n)
+    t.n_info = n
 
 
 @kernel
@@ -1465,6 +1510,7 @@ def _compute_table(f, k):
     t.second_mate = -1
     t.fastest_opp = -1
     t.second_opp = -1
+    t.long_pending = False
     t.ball_vx, t.ball_vy = wm_ball_velocity(f, k)
     t.last_kicker_side = f.pl[k].last_kicker_side
     bc = np.empty((BALL_CACHE_LEN, 2))
@@ -1597,6 +1643,7 @@ def second_opponent(f, k):
 def self_cache_size(f, k):
     """len(InterceptTable::selfCache()): the entries are ``f.ic_info[k, :size]`` (sorted; empty when kickable)."""
     update_intercept(f, k)
+    complete_self_cache(f, k)
     return f.ic[k].n_info
 
 
@@ -1627,6 +1674,7 @@ def _best_intercept(f, k, save_recovery):
     (fast ball into the box), the no-turn type (fewest cycles), the forward type (nearest
     to (65, 0)) and the nearest trap; then chooses among them as the source does.
     """
+    complete_self_cache(f, k)
     wvx, wvy = _bvel(f, k)
     p = f.pl[k]
     b = f.ball

@@ -168,6 +168,10 @@ INTERCEPT = np.dtype([
     ("fastest_opp", "i2"), ("second_opp", "i2"),
     ("ball_vx", "f8"), ("ball_vy", "f8"),   # the ball's velocity in the agent's world model
     ("last_kicker_side", "i1"),            # the agent's lastKickerSide the table was computed with
+    # predictLongStep stopped after its first solution (intercept.complete_self_cache resumes it):
+    ("long_pending", "b1"), ("long_save_recovery", "b1"),
+    ("long_cycle", "i4"), ("long_max_loop", "i4"), ("long_max_cycle", "i4"),   # next cycle, loop end, max_cycle
+    ("long_bx", "f8"), ("long_by", "f8"), ("long_bvx", "f8"), ("long_bvy", "f8"),   # the ball at long_cycle - 1
 ], align=True)
 #: the intercept snapshot: time, ball (x, y, vx, vy), noise, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled

@@ -391,7 +391,7 @@ def test_matches_librcsc_on_reference_scenes():
                                           "goalie_reach", "opp_reach", "second_opp_reach")]
             assert reach == ref["reach"], case
             assert [t[name] for name in ("fastest_mate", "second_mate", "fastest_opp", "second_opp")] == ref["slots"]
-            assert t["n_info"] == len(ref["info"])
+            assert I.self_cache_size(f, k) == len(ref["info"])     # the whole list (completed on demand)
             for r, e in zip(infos(b, f, k), ref["info"]):
                 assert (r["mode"], r["turn"], r["dash"]) == tuple(e[:3])
                 mine = [r["power"], r["angle"], r["self_x"], r["self_y"], r["ball_dist"], r["stamina"]]
