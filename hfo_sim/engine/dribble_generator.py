@@ -22,7 +22,7 @@ Ported (LARG/HFO src/chain_action/short_dribble_generator.cpp unless noted):
 - ShortDribbleGenerator::checkOpponent                    -> :func:`check_opponent`
 - ShortDribbleGenerator::setQueuedAction (the queued dribble pushed first) -> arguments of
   :func:`short_dribble_courses`
-- CooperativeAction::DistCompare + libstdc++ std::sort     -> :func:`std_sort_indices`
+- CooperativeAction::DistCompare + libstdc++ std::sort     -> :func:`hfo_sim.engine.stdsort.std_sort_indices`
 - dribble.cpp Dribble (the action record)                  -> one row of the course array
 
 Left out: ``simulateDashes`` (the "nokickDribble", disabled in the source by ``#if 0``).
@@ -47,6 +47,7 @@ from hfo_sim.engine.geom import atan2_deg, normalize_angle, polar, rotate
 from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, effective_turn, player_inertia_point,
                                         stamina_simulate_dash, stamina_simulate_wait)
+from hfo_sim.engine.stdsort import std_sort_indices
 from hfo_sim.engine.world import is_kickable, is_tackling, self_kick_rate, sorted_from
 
 # --- course record columns ---------------------------------------------------------------------
@@ -91,174 +92,12 @@ MAX_DRIBBLE_COURSES = ANGLE_DIV * (MAX_DASH - MIN_DASH + 1) + 1   # + the queued
 
 _THEIR_PENALTY_AREA_LINE_X = P.PITCH_HALF_LENGTH - P.PENALTY_AREA_LENGTH   # 36.0
 _DASH_THR_STAMINA = P.RECOVER_DEC_THR * P.STAMINA_MAX                      # recoverDecThrValue 2400
-_SORT_THRESHOLD = 16              # libstdc++ _S_threshold
 
 
 @alloc_kernel
 def new_dribble_buffer():
     """A course array large enough for one generation (all directions and dash counts + the queued one)."""
     return np.zeros((MAX_DRIBBLE_COURSES, N_DRIBBLE_FIELDS))
-
-
-# --------------------------------------------------------------------------- libstdc++ std::sort
-
-@kernel
-def _heap_adjust(keys, order, first, hole, length, value):
-    """libstdc++ std::__adjust_heap + __push_heap on order[first:first+length] (max-heap by keys)."""
-    top = hole
-    second = hole
-    while second < (length - 1) // 2:
-        second = 2 * (second + 1)
-        if keys[order[first + second]] < keys[order[first + second - 1]]:
-            second -= 1
-        order[first + hole] = order[first + second]
-        hole = second
-    if (length & 1) == 0 and second == (length - 2) // 2:
-        second = 2 * (second + 1)
-        order[first + hole] = order[first + second - 1]
-        hole = second - 1
-    parent = (hole - 1) // 2
-    while hole > top and keys[order[first + parent]] < keys[value]:
-        order[first + hole] = order[first + parent]
-        hole = parent
-        parent = (hole - 1) // 2
-    order[first + hole] = value
-
-
-@kernel
-def _heap_sort(keys, order, first, last):
-    """libstdc++ std::__partial_sort(first, last, last): make_heap then sort_heap (introsort's fallback)."""
-    length = last - first
-    if length >= 2:
-        parent = (length - 2) // 2
-        while True:
-            _heap_adjust(keys, order, first, parent, length, order[first + parent])
-            if parent == 0:
-                break
-            parent -= 1
-    while last - first > 1:
-        last -= 1
-        value = order[last]
-        order[last] = order[first]
-        _heap_adjust(keys, order, first, 0, last - first, value)
-
-
-@kernel
-def _move_median_to_first(keys, order, result, a, b, c):
-    """libstdc++ std::__move_median_to_first."""
-    ka = keys[order[a]]
-    kb = keys[order[b]]
-    kc = keys[order[c]]
-    if ka < kb:
-        if kb < kc:
-            s = b
-        elif ka < kc:
-            s = c
-        else:
-            s = a
-    elif ka < kc:
-        s = a
-    elif kb < kc:
-        s = c
-    else:
-        s = b
-    order[result], order[s] = order[s], order[result]
-
-
-@kernel
-def _unguarded_partition(keys, order, first, last, pivot):
-    """libstdc++ std::__unguarded_partition around the element at ``pivot``."""
-    kp = keys[order[pivot]]
-    while True:
-        while keys[order[first]] < kp:
-            first += 1
-        last -= 1
-        while kp < keys[order[last]]:
-            last -= 1
-        if not first < last:
-            return first
-        order[first], order[last] = order[last], order[first]
-        first += 1
-
-
-@kernel
-def _unguarded_linear_insert(keys, order, last):
-    """libstdc++ std::__unguarded_linear_insert."""
-    value = order[last]
-    kv = keys[value]
-    nxt = last - 1
-    while kv < keys[order[nxt]]:
-        order[last] = order[nxt]
-        last = nxt
-        nxt -= 1
-    order[last] = value
-
-
-@kernel
-def _insertion_sort(keys, order, first, last):
-    """libstdc++ std::__insertion_sort."""
-    if first == last:
-        return
-    for i in range(first + 1, last):
-        if keys[order[i]] < keys[order[first]]:
-            value = order[i]
-            for j in range(i, first, -1):
-                order[j] = order[j - 1]
-            order[first] = value
-        else:
-            _unguarded_linear_insert(keys, order, i)
-
-
-@alloc_kernel
-def std_sort_indices(keys, order, n):
-    """libstdc++ std::sort of order[0:n] by ``keys[order[i]] <`` (introsort, then the final insertion sort).
-
-    The source sorts the dribble candidates with ``std::sort`` and
-    ``CooperativeAction::DistCompare`` (squared distance to the goal); equal keys keep the
-    order this unstable algorithm gives them, which matters because the chain search keeps
-    the first of equally valued candidates. The recursion of ``__introsort_loop`` is run with
-    an explicit stack (the segments are disjoint, so the order of processing does not matter).
-    Choice: the GCC >= 4.9 variant (median of first + 1, middle, last - 1 moved to first).
-    """
-    if n <= 1:
-        return
-    depth = 0
-    m = n
-    while m > 1:       # std::__lg(n)
-        m >>= 1
-        depth += 1
-    stack_first = np.empty(64, dtype=np.int64)
-    stack_last = np.empty(64, dtype=np.int64)
-    stack_depth = np.empty(64, dtype=np.int64)
-    sp = 0
-    stack_first[0] = 0
-    stack_last[0] = n
-    stack_depth[0] = 2 * depth
-    sp = 1
-    while sp > 0:
-        sp -= 1
-        first = stack_first[sp]
-        last = stack_last[sp]
-        limit = stack_depth[sp]
-        while last - first > _SORT_THRESHOLD:
-            if limit == 0:
-                _heap_sort(keys, order, first, last)
-                break
-            limit -= 1
-            mid = first + (last - first) // 2
-            _move_median_to_first(keys, order, first, first + 1, mid, last - 1)
-            cut = _unguarded_partition(keys, order, first + 1, last, first)
-            stack_first[sp] = cut
-            stack_last[sp] = last
-            stack_depth[sp] = limit
-            sp += 1
-            last = cut
-    if n > _SORT_THRESHOLD:
-        _insertion_sort(keys, order, 0, _SORT_THRESHOLD)
-        for i in range(_SORT_THRESHOLD, n):
-            _unguarded_linear_insert(keys, order, i)
-    else:
-        _insertion_sort(keys, order, 0, n)
 
 
 # --------------------------------------------------------------------------- the generator
@@ -480,7 +319,7 @@ def short_dribble_courses(f, k, courses, has_queued, q_x, q_y, q_speed, q_turn, 
     for i in range(n):
         keys[i] = (courses[i, D_TX] - P.PITCH_HALF_LENGTH) ** 2 + courses[i, D_TY] ** 2
         order[i] = i
-    std_sort_indices(keys, order, n)
+    std_sort_indices(keys, np.zeros(n), order, n)
     tmp = courses[:n].copy()
     for i in range(n):
         courses[i] = tmp[order[i]]

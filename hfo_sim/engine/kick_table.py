@@ -65,6 +65,7 @@ from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import DEG2RAD, angle_diff, atan2_deg
 from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.player_type import kick_rate
+from hfo_sim.engine.stdsort import std_sort_indices
 from hfo_sim.engine.world import is_tackling, self_kick_rate, sorted_from
 
 # --------------------------------------------------------------------------- constants of the source
@@ -287,133 +288,42 @@ def _create_state_list():
 STATE_X, STATE_Y, STATE_DIST, STATE_KRATE = _create_state_list()
 
 
-class _HeapFallback(RuntimeError):
-    pass
-
-
-def _std_sort(items, before):
-    """libstdc++'s std::sort (GCC >= 4.9, bits/stl_algo.h): introsort, median-of-three pivot, final insertion sort.
-
-    Sorts ``items`` in place with the strict weak order ``before(a, b)``. std::sort is not
-    stable, so the order of equal elements depends on the algorithm; it matters here
-    because the three-step search stops after 11 successes. The heap-sort fallback
-    (depth limit reached) never happens for the kick tables and is not ported.
-    """
-    threshold = 16
-
-    def unguarded_linear_insert(last):
-        val = items[last]
-        nxt = last - 1
-        while before(val, items[nxt]):
-            items[last] = items[nxt]
-            last = nxt
-            nxt -= 1
-        items[last] = val
-
-    def insertion_sort(first, last):
-        if first == last:
-            return
-        for i in range(first + 1, last):
-            if before(items[i], items[first]):
-                val = items[i]
-                items[first + 1:i + 1] = items[first:i]
-                items[first] = val
-            else:
-                unguarded_linear_insert(i)
-
-    def move_median_to_first(result, a, b, c):
-        A, B, C = items[a], items[b], items[c]
-        if before(A, B):
-            if before(B, C):
-                m = b
-            elif before(A, C):
-                m = c
-            else:
-                m = a
-        elif before(A, C):
-            m = a
-        elif before(B, C):
-            m = c
-        else:
-            m = b
-        items[result], items[m] = items[m], items[result]
-
-    def unguarded_partition(first, last, pivot):
-        pv = items[pivot]
-        while True:
-            while before(items[first], pv):
-                first += 1
-            last -= 1
-            while before(pv, items[last]):
-                last -= 1
-            if not first < last:
-                return first
-            items[first], items[last] = items[last], items[first]
-            first += 1
-
-    def introsort_loop(first, last, depth_limit):
-        while last - first > threshold:
-            if depth_limit == 0:
-                raise _HeapFallback()
-            depth_limit -= 1
-            mid = first + (last - first) // 2
-            move_median_to_first(first, first + 1, mid, last - 1)
-            cut = unguarded_partition(first + 1, last, first)
-            introsort_loop(cut, last, depth_limit)
-            last = cut
-
-    n = len(items)
-    if n == 0:
-        return
-    introsort_loop(0, n, (n.bit_length() - 1) * 2)
-    if n > threshold:
-        insertion_sort(0, threshold)
-        for i in range(threshold, n):
-            unguarded_linear_insert(i)
-    else:
-        insertion_sort(0, n)
-
-
-def _create_tables():
+@alloc_kernel
+def _create_tables(state_x, state_y, state_krate):
     """KickTable::createTables / createTable: for each of the 72 release directions the 256 best (origin, dest) pairs.
 
     A path's max_speed is the release speed calc_max_velocity gives from dest when the
     ball arrives there from origin (velocity dest - origin, no decay, as the source
-    writes it), its power the kick power of that release; sorted by max_speed
-    descending, then power ascending (TableCmp).
+    writes it), its power the kick power of that release; sorted with libstdc++'s
+    std::sort by TableCmp: max_speed descending, then power ascending.
     """
-    n = NUM_STATE
+    n = state_x.shape[0]
     origin = np.empty((DEST_DIR_DIVS, MAX_TABLE_SIZE), np.int64)
     dest = np.empty((DEST_DIR_DIVS, MAX_TABLE_SIZE), np.int64)
     max_speed = np.empty((DEST_DIR_DIVS, MAX_TABLE_SIZE))
     power = np.empty((DEST_DIR_DIVS, MAX_TABLE_SIZE))
-    cmv = calc_max_velocity
+    neg_speed = np.empty(n * n)          # the first key: -max_speed ascending is max_speed descending
+    pw = np.empty(n * n)
+    order = np.empty(n * n, np.int64)
     angle = -180.0
     for d in range(DEST_DIR_DIVS):
-        ms = []
-        pw = []
         for o in range(n):
             for t in range(n):
-                vx = STATE_X[t] - STATE_X[o]
-                vy = STATE_Y[t] - STATE_Y[o]
-                mx, my = cmv(angle, STATE_KRATE[t], vx, vy)
+                vx = state_x[t] - state_x[o]
+                vy = state_y[t] - state_y[o]
+                mx, my = calc_max_velocity(angle, state_krate[t], vx, vy)
                 ax = mx - vx
                 ay = my - vy
-                ms.append(math.sqrt(mx * mx + my * my))
-                pw.append(math.sqrt(ax * ax + ay * ay) / STATE_KRATE[t])
-
-        def before(i, j):
-            if ms[i] == ms[j]:
-                return pw[i] < pw[j]
-            return ms[i] > ms[j]
-
-        items = list(range(n * n))
-        _std_sort(items, before)
-        items = items[:MAX_TABLE_SIZE]
-        for r, i in enumerate(items):
+                i = o * n + t
+                neg_speed[i] = -math.sqrt(mx * mx + my * my)
+                pw[i] = math.sqrt(ax * ax + ay * ay) / state_krate[t]
+                order[i] = i
+        std_sort_indices(neg_speed, pw, order, n * n)
+        for r in range(MAX_TABLE_SIZE):
+            i = order[r]
             origin[d, r] = i // n
             dest[d, r] = i % n
-            max_speed[d, r] = ms[i]
+            max_speed[d, r] = -neg_speed[i]
             power[d, r] = pw[i]
         angle += 360.0 / DEST_DIR_DIVS
         if angle > 180.0:
@@ -421,7 +331,7 @@ def _create_tables():
     return origin, dest, max_speed, power
 
 
-PATH_ORIGIN, PATH_DEST, PATH_MAX_SPEED, PATH_POWER = _create_tables()
+PATH_ORIGIN, PATH_DEST, PATH_MAX_SPEED, PATH_POWER = _create_tables(STATE_X, STATE_Y, STATE_KRATE)
 for _a in (STATE_X, STATE_Y, STATE_DIST, STATE_KRATE, PATH_ORIGIN, PATH_DEST, PATH_MAX_SPEED, PATH_POWER):
     _a.setflags(write=False)
 

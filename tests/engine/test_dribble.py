@@ -11,8 +11,9 @@ from hfo_sim.engine.chain_action import (INT_NONE, INT_NORMAL_DRIBBLE, INT_TURN_
                                          can_shoot_from, evaluate_state, wm_ball_velocity)
 from hfo_sim.engine.dribble import do_dribble, intention_normal_dribble_execute
 from hfo_sim.engine.dribble_generator import (D_DASH, D_KICK, D_QUEUED, D_SPEED, D_TURN, D_TX, D_TY,
-                                              new_dribble_buffer, short_dribble_courses, std_sort_indices)
+                                              new_dribble_buffer, short_dribble_courses)
 from hfo_sim.engine.state import CMD_DASH, CMD_KICK, CMD_NONE, CMD_TURN, Batch
+from hfo_sim.engine.stdsort import std_sort_indices
 from hfo_sim.engine.world import is_kickable
 
 
@@ -50,12 +51,16 @@ def test_std_sort_orders_ties_as_libstdcxx():
     expected = [28, 2, 42, 6, 21, 46, 35, 44, 36, 14, 30, 22, 34, 17, 15, 13, 12, 45, 37, 8, 7, 38, 4, 39, 40,
                 20, 33, 32, 31, 27, 26, 0, 43, 19, 16, 10, 5, 47, 48, 41, 24, 29, 25, 23, 18, 11, 9, 3, 1]
     order = np.arange(49)
-    std_sort_indices(keys, order, 49)
+    std_sort_indices(keys, np.zeros(49), order, 49)
+    assert list(order) == expected
+    # the same order as two keys compared lexicographically (key // 2, then key % 2; the kick table's form)
+    order = np.arange(49)
+    std_sort_indices(keys // 2, keys % 2, order, 49)
     assert list(order) == expected
     # fewer than 16 elements: plain insertion sort (stable)
     keys = np.array([0, 1, 0, 0, 0, 1, 0, 1, 1, 1, 1, 1, 0, 1, 1, 0, 0, 1, 1, 0], dtype=float)
     order = np.arange(20)
-    std_sort_indices(keys, order, 20)
+    std_sort_indices(keys, np.zeros(20), order, 20)
     assert list(order) == [19, 2, 3, 4, 6, 16, 15, 0, 12, 10, 18, 17, 14, 13, 11, 9, 8, 7, 5, 1]
 
 
