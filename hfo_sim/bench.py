@@ -110,6 +110,7 @@ ROWS = (
     Row("fidelity", "goal_cycles_ratio_3v1_shoot", "  cycles to goal / HFO's", "{:.2f}", "0.85-1.15"),
     Row("fidelity", "decisions_ratio_3v1_shoot", "  kick decisions per trial / HFO's", "{:.2f}", "0.8-1.2"),
     Row("features", "hfo_features_us", "the six HFO features of one attacker", "{:.1f} µs"),
+    Row("features", "observation_us", "  the same through HFOGame.observation (the simulator's path)", "{:.1f} µs"),
     Row("gym", "gym_steps_per_s", "Gymnasium HFO-v0, decisions", "{:,.0f} steps/s"),
     Row("parallel", "parallel_steps_per_s", "PettingZoo parallel_env, decisions", "{:,.0f} steps/s"),
     Row("vector", "vector_cycles_per_s", "Gymnasium vector env (make_vec), {vector_num_envs} fields stepped together",

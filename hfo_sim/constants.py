@@ -91,6 +91,8 @@ PLAYER_DECAY = _server.PLAYER_DECAY
 PLAYER_SPEED_MAX = _server.PLAYER_SPEED_MAX
 PLAYER_RAND = _server.PLAYER_RAND                 # server noise on player motion
 KICKABLE_DISTANCE = _server.KICKABLE_AREA         # 1.085, centre to centre
+#: the features' goal opening angle: half the width (m) an opponent blocks across the line of sight
+OPPONENT_BLOCK_HALF_WIDTH = 0.5 * KICKABLE_DISTANCE   # 0.5425
 KICK_POWER_RATE = _server.KICK_POWER_RATE
 KICK_RAND = _server.KICK_RAND                     # server noise on kicks
 CATCHABLE_AREA = _server.CATCHABLE_AREA           # catch reach from the keeper's centre (1.3)

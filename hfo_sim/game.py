@@ -51,11 +51,12 @@ from hfo_sim.constants import (DEFAULT_ATTACKERS, FRAMES_PER_TRIAL, MAX_ATTACKER
                                REWARD, UNTOUCHED_TIME, Action, Status)
 from hfo_sim.engine import params as EP
 from hfo_sim.engine import play as _play
+from hfo_sim.engine.features import features_into
 from hfo_sim.engine.rng import seed_stream
 from hfo_sim.engine.server import server_cycle
 from hfo_sim.engine.state import Batch
 from hfo_sim.engine.trial import reset_field
-from hfo_sim.features import N_FEATURES, features_into
+from hfo_sim.features import N_FEATURES
 from scripted_keeper.base import Catch, Dash, KeeperError, KeeperView, Kick, Move, check_command, keeper_name
 
 __all__ = ["HFOGame", "KeeperError", "MACRO_KICKS", "step_games"]

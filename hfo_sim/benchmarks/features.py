@@ -13,7 +13,8 @@ def bench_features(n_calls: int = 20000, seed: int = 0) -> dict:
     """Timing of the feature code (for ``python -m hfo_sim.bench``): microseconds per call.
 
     Scenes: 3 attackers and 1 keeper at random positions of the attacking half,
-    ``out`` buffer given (the simulator's decision-point path).
+    ``out`` buffer given; and ``HFOGame.observation`` (the simulator's decision-point path,
+    on the game's own arrays) at a trial's start.
     """
     rng = np.random.default_rng(seed)
     scenes = [(np.column_stack([rng.uniform(0.0, 52.5, 3), rng.uniform(-34.0, 34.0, 3)]),
@@ -28,4 +29,14 @@ def bench_features(n_calls: int = 20000, seed: int = 0) -> dict:
         att, opp = scenes[k & 63]
         goal_opening_angle(att[0, 0], att[0, 1], opp)
     t2 = time.perf_counter()
-    return {"hfo_features_us": (t1 - t0) / n_calls * 1e6, "goal_opening_angle_us": (t2 - t1) / n_calls * 1e6}
+    from hfo_sim.game import HFOGame
+
+    game = HFOGame(offense=3, seed=seed)
+    game.reset()
+    game.observation(0)
+    t3 = time.perf_counter()
+    for k in range(n_calls):
+        game.observation(k % 3)
+    t4 = time.perf_counter()
+    return {"hfo_features_us": (t1 - t0) / n_calls * 1e6, "goal_opening_angle_us": (t2 - t1) / n_calls * 1e6,
+            "observation_us": (t4 - t3) / n_calls * 1e6}
