@@ -74,19 +74,10 @@ def _move_median_to_first(keys, keys2, order, result, a, b, c):
     ia = order[a]
     ib = order[b]
     ic = order[c]
-    if _less(keys, keys2, ia, ib):
-        if _less(keys, keys2, ib, ic):
-            s = b
-        elif _less(keys, keys2, ia, ic):
-            s = c
-        else:
-            s = a
-    elif _less(keys, keys2, ia, ic):
-        s = a
-    elif _less(keys, keys2, ib, ic):
-        s = c
-    else:
-        s = b
+    if _less(keys, keys2, ia, ib):      # a < b: the median is b, c or a
+        s = b if _less(keys, keys2, ib, ic) else (c if _less(keys, keys2, ia, ic) else a)
+    else:                                # b <= a: the median is a, c or b
+        s = a if _less(keys, keys2, ia, ic) else (c if _less(keys, keys2, ib, ic) else b)
     order[result], order[s] = order[s], order[result]
 
 
