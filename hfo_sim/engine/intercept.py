@@ -456,22 +456,44 @@ def _pi_predict_final(f, k, j, bc, nbc):
 
 
 @kernel
+def _same_bits(a, b):
+    """a and b are the same float, the sign of a zero included."""
+    return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
+@kernel
 def _pi_predict(f, k, j, bc, nbc, max_cycle):
     """PlayerIntercept::predict: the first cached cycle at which player j (seen by k) can control the ball.
 
     From the lower bound |y| / real_speed_max of j's distance across the ball's path (plus
     the tackle penalty of a tackling player), up to min(max_cycle, cache size) - 1;
-    otherwise predictFinal.
+    otherwise predictFinal. The scan depends only on j and the ball k believes in (its
+    velocity and the cache size, which is 1 when k can kick), so it is kept in ``f.ic[j]``
+    for the other viewers of this field state (:func:`_snapshot_check` clears it): its first
+    cycle c answers every max_cycle > c, and predictFinal every other.
     """
+    wvx, wvy = _bvel(f, k)
+    t = f.ic[j]
+    if not (t.pi_valid and t.pi_nbc == nbc and _same_bits(t.pi_bvx, wvx) and _same_bits(t.pi_bvy, wvy)):
+        t.pi_cycle = _pi_scan(f, k, j, bc, nbc)
+        t.pi_bvx = wvx
+        t.pi_bvy = wvy
+        t.pi_nbc = nbc
+        t.pi_valid = True
+    if 0 <= t.pi_cycle < max_cycle:
+        return t.pi_cycle
+    return _pi_predict_final(f, k, j, bc, nbc)
+
+
+@kernel
+def _pi_scan(f, k, j, bc, nbc):
+    """PlayerIntercept::predict's loop over every cached cycle: the first at which j controls the ball, or -1."""
     wvx, wvy = _bvel(f, k)
     q = f.pl[j]
     b = f.ball
     rx, ry = _rotate(q.x - b.x, q.y - b.y, -atan2_deg(wvy, wvx))
     min_cycle = max(0, int(math.floor(abs(ry) / P.REAL_SPEED_MAX)) + tackle_penalty(q))
-    if min_cycle > max_cycle:
-        return _pi_predict_final(f, k, j, bc, nbc)
-    max_loop = min(max_cycle, nbc)
-    for cycle in range(min_cycle, max_loop):
+    for cycle in range(min_cycle, nbc):
         bx = bc[cycle, 0]
         by = bc[cycle, 1]
         control_area = _pi_control_area(q, bx, by)
@@ -483,7 +505,7 @@ def _pi_predict(f, k, j, bc, nbc, max_cycle):
             continue
         if _pi_can_reach_after_dash(q, n_turn, n_dash, control_area, bx, by):
             return cycle
-    return _pi_predict_final(f, k, j, bc, nbc)
+    return -1
 
 
 # =========================================================================== SelfInterceptV13: one step
@@ -1445,6 +1467,7 @@ def _snapshot_check(f):
     if not same:
         for j in range(f.pl.shape[0]):
             f.ic[j].valid = False
+            f.ic[j].pi_valid = False
     return same
 
 

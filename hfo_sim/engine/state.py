@@ -172,6 +172,9 @@ INTERCEPT = np.dtype([
     ("long_pending", "b1"), ("long_save_recovery", "b1"),
     ("long_cycle", "i4"), ("long_max_loop", "i4"), ("long_max_cycle", "i4"),   # next cycle, loop end, max_cycle
     ("long_bx", "f8"), ("long_by", "f8"), ("long_bvx", "f8"), ("long_bvy", "f8"),   # the ball at long_cycle - 1
+    # PlayerIntercept's scan of this slot's player, shared by the viewers that believe the same ball
+    # (intercept._pi_predict): valid, the believed ball velocity and cache size it used, the first cycle (-1 none)
+    ("pi_valid", "b1"), ("pi_bvx", "f8"), ("pi_bvy", "f8"), ("pi_nbc", "i4"), ("pi_cycle", "i4"),
 ], align=True)
 #: the intercept snapshot: time, ball (x, y, vx, vy), noise, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled
