@@ -20,6 +20,8 @@ def bench_features(n_calls: int = 20000, seed: int = 0) -> dict:
     scenes = [(np.column_stack([rng.uniform(0.0, 52.5, 3), rng.uniform(-34.0, 34.0, 3)]),
                np.array([[rng.uniform(40.0, 52.5), rng.uniform(-10.0, 10.0)]])) for _ in range(64)]
     out = np.empty(N_FEATURES)
+    hfo_features(0, scenes[0][0], True, scenes[0][1], out)      # the kernels' first call (compilation) untimed
+    goal_opening_angle(0.0, 0.0, scenes[0][1])
     t0 = time.perf_counter()
     for k in range(n_calls):
         att, opp = scenes[k & 63]
