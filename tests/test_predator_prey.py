@@ -371,11 +371,11 @@ def test_pettingzoo_capture_terminates_all_predators():
 def test_the_cell_pair_tables_give_the_formulas_observations_and_prey_moves(wrap):
     """Grids up to TABLE_SIZE use per-cell-pair tables in observation() and _prey_action(); without
     them (the formulas of larger grids) a core plays the same episodes."""
-    from hfo_sim.grid.predator_prey import PredatorPreyCore
+    from hfo_sim.grid.predator_prey import PredatorPreyCore, _CellPairDistance
 
     tabled, plain = PredatorPreyCore(size=6, wrap=wrap, seed=3), PredatorPreyCore(size=6, wrap=wrap, seed=3)
     assert tabled._pair_rel is not None
-    plain._pair_rel = plain._pair_dist = None
+    plain._pair_rel, plain._pair_dist = None, _CellPairDistance(plain)     # what a grid above TABLE_SIZE runs
     acts = np.random.default_rng(0).integers(0, 5, size=(3000, 4)).tolist()
     for core in (tabled, plain):
         core.reset()

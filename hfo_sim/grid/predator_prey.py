@@ -81,6 +81,21 @@ TABLE_SIZE = 10
 _OTHERS = tuple(tuple(j for j in range(_N_MOVERS) if j != i) for i in range(N_PREDATORS))
 
 
+class _CellPairDistance:
+    """The prey's distance term of a cell pair, ``d[me * n_cells + other]``: the toroidal (or plain)
+    Manhattan distance between the two cells, computed at each lookup (what the table holds on
+    grids up to TABLE_SIZE cells per side)."""
+
+    def __init__(self, core):
+        self._core = core
+
+    def __getitem__(self, key: int) -> int:
+        core = self._core
+        c, o = divmod(key, core._n_cells)
+        xs, ys, absd, n = core._xs, core._ys, core._absd, core.size
+        return absd[xs[o] + n - xs[c]] + absd[ys[o] + n - ys[c]]
+
+
 class PredatorPreyCore(GridCore):
     """Lean Predator-Prey core (domain contract of ``docs/architecture.md``).
 
@@ -138,15 +153,16 @@ class PredatorPreyCore(GridCore):
             wrapped = list(range(-n, n))
             self._absd = [abs(d) for d in range(-n, n)]
         self._rel = [w / n for w in wrapped]      # normalised observation offset
-        # On grids up to TABLE_SIZE cells per side, the per-pair terms by cell pair (me * n_cells + other):
-        # the observation's (x, y) offsets and the prey's distance term, the same numbers as the formulas
-        # below them in observation() and _prey_action() (None on larger grids: the formulas run).
-        self._pair_rel = self._pair_dist = None
+        # The per-pair terms by cell pair (me * n_cells + other): the observation's (x, y) offsets
+        # (tabled on grids up to TABLE_SIZE cells per side, else None: observation()'s formula runs)
+        # and the prey's distance term (a table, or on larger grids the same formula per lookup).
+        self._pair_rel = None
+        self._pair_dist = _CellPairDistance(self)
         if n <= TABLE_SIZE:
             absd, rel = self._absd, self._rel
             pairs = [(c, o) for c in range(n_cells) for o in range(n_cells)]
             self._pair_rel = [(rel[xs[o] - xs[c] + n], rel[ys[o] - ys[c] + n]) for c, o in pairs]
-            self._pair_dist = [absd[xs[o] + n - xs[c]] + absd[ys[o] + n - ys[c]] for c, o in pairs]
+            self._pair_dist = [self._pair_dist[c * n_cells + o] for c, o in pairs]
         self._pos = [0] * _N_MOVERS               # cells of predators 0-3, prey at 4
         self._occ = bytearray(n_cells)            # 1 where an agent stands
 
@@ -252,38 +268,8 @@ class PredatorPreyCore(GridCore):
         u = self._uniform
         if self.prey_random > 0.0 and u() < self.prey_random:
             return int(u() * N_ACTIONS)
-        pos, move, occ = self._pos, self._move, self._occ
+        pos, move, occ, dist = self._pos, self._move, self._occ, self._pair_dist
         p = pos[_PREY]
-        dist = self._pair_dist
-        if dist is not None:
-            return self._prey_action_table(p, pos, move, occ, dist)
-        xs, ys, absd, n = self._xs, self._ys, self._absd, self.size
-        px0, py0, px1, py1, px2, py2, px3, py3 = (
-            xs[pos[0]] + n, ys[pos[0]] + n, xs[pos[1]] + n, ys[pos[1]] + n,
-            xs[pos[2]] + n, ys[pos[2]] + n, xs[pos[3]] + n, ys[pos[3]] + n)
-        best = -1
-        ties = 0
-        choice = 0
-        b = p * N_ACTIONS
-        for a in range(N_ACTIONS):
-            c = move[b + a]
-            if a and (c == p or occ[c]):
-                continue                 # a wall or a predator: not a candidate
-            x, y = xs[c], ys[c]
-            d = (absd[px0 - x] + absd[py0 - y] + absd[px1 - x] + absd[py1 - y]
-                 + absd[px2 - x] + absd[py2 - y] + absd[px3 - x] + absd[py3 - y])
-            if d > best:
-                best, ties, choice = d, 1, a
-            elif d == best:
-                ties += 1
-                # reservoir choice: each tied action ends up chosen with prob 1/ties
-                if u() * ties < 1.0:
-                    choice = a
-        return choice
-
-    def _prey_action_table(self, p, pos, move, occ, dist) -> int:
-        """:meth:`_prey_action`'s greedy part with the distance table (the same sums, ties and draws)."""
-        u = self._uniform
         n_cells = self._n_cells
         p0, p1, p2, p3 = pos[0], pos[1], pos[2], pos[3]
         best = -1
@@ -300,6 +286,7 @@ class PredatorPreyCore(GridCore):
                 best, ties, choice = d, 1, a
             elif d == best:
                 ties += 1
+                # reservoir choice: each tied action ends up chosen with prob 1/ties
                 if u() * ties < 1.0:
                     choice = a
         return choice
