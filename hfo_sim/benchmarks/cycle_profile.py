@@ -43,7 +43,7 @@ def _kernels():
 
     from hfo_sim.engine import play as P
     from hfo_sim.engine.frame import mirror_into
-    from hfo_sim.engine.intercept import update_intercept, update_last_kicker
+    from hfo_sim.engine.intercept import freeze_tables, thaw_tables, update_intercept, update_last_kicker
     from hfo_sim.engine.server import server_cycle
     from hfo_sim.engine.state import SIDE_OFFENSE, Field
     from hfo_sim.engine.strategy import update_lines
@@ -66,6 +66,7 @@ def _kernels():
             if f.pl[k].enabled and f.pl[k].side == SIDE_OFFENSE:
                 update_lines(f, k)
                 update_last_kicker(f, k)
+        freeze_tables(f)                          # (commutes with the mirrored half below)
         t1 = _counter()
         mirror_into(f, m)
         for k in range(n):
@@ -85,11 +86,14 @@ def _kernels():
             ticks[2 + a] += _counter() - ta
             calls[2 + a] += 1
         t3 = _counter()
+        thaw_tables(f)
+        freeze_tables(m)
         for k in range(n):
             if m.pl[k].enabled and m.pl[k].goalie:
                 update_intercept(m, k)            # RoleGoalie's first query computes it
         ticks[11] += _counter() - t3
         P.defense_act(f, m)
+        thaw_tables(m)
         t4 = _counter()
         server_cycle(f)
         t5 = _counter()

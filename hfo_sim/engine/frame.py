@@ -12,7 +12,7 @@ from __future__ import annotations
 
 
 from hfo_sim.engine.geom import normalize_angle
-from hfo_sim.engine.jit import alloc_kernel, kernel
+from hfo_sim.engine.jit import kernel
 
 
 @kernel
@@ -26,11 +26,11 @@ def _mirror_player(src, dst):
     dst.body = normalize_angle(src.body + 180.0)
 
 
-@alloc_kernel
+@kernel
 def mirror_into(f, m):
     """Copy field ``f`` into ``m`` (same shapes) turned by 180 degrees: the defense's frame."""
-    m.pl[:] = f.pl[:]
     for k in range(f.pl.shape[0]):
+        m.pl[k] = f.pl[k]
         _mirror_player(f.pl[k], m.pl[k])
     m.ball.x = -f.ball.x
     m.ball.y = -f.ball.y

@@ -15,7 +15,10 @@ that agent in the same cycle. Validity is checked against a snapshot of everythi
 tables read (``f.ic_snap``: time, ball, noise, and per slot position, velocity, body,
 stamina, effort, recovery, capacity, enabled, tackle freeze; and the agent's own last-kicker belief):
 any change (the next cycle, a trial reset, a scene edited by hand) recomputes, so no
-reset hook is needed. :func:`update_intercept` computes one agent's table if needed. A
+reset hook is needed. During a cycle's decision phase nothing the snapshot holds can
+change, so :func:`hfo_sim.engine.play.play_cycle` compares it once
+(:func:`freeze_tables`) and the queries until :func:`thaw_tables` skip the comparison.
+:func:`update_intercept` computes one agent's table if needed. A
 mirrored field (:mod:`hfo_sim.engine.frame`) should have intercept arrays of its own
 (sharing the real field's would stay correct but recompute at every switch of frame).
 The InterceptInfo list is finished on demand: predictLongStep stops at its first solution
@@ -1447,9 +1450,14 @@ def _create_ball_cache(f, k, bc):
 
 @kernel
 def _snapshot_check(f):
-    """Compare the field with the snapshot the tables were computed from; on change store it and invalidate all."""
+    """Compare the field with the snapshot the tables were computed from; on change store it and invalidate all.
+
+    While :func:`freeze_tables` holds, the field is known not to have changed: no comparison.
+    """
     s = f.ic_snap
     same = True
+    if f.game.ic_frozen:
+        return True
     vals = (float(f.game.time), f.ball.x, f.ball.y, f.ball.vx, f.ball.vy, f.game.noise)
     for i in range(INTERCEPT_SNAP_HEAD):
         if s[i] != vals[i]:
@@ -1469,6 +1477,27 @@ def _snapshot_check(f):
             f.ic[j].valid = False
             f.ic[j].pi_valid = False
     return same
+
+
+@kernel
+def freeze_tables(f):
+    """Check the snapshot once and trust it until :func:`thaw_tables`.
+
+    For the decision phase of a cycle: between the world models' update and the server's
+    move, no position, velocity, body, stamina, ball or clock of the field changes (the
+    players' commands wait for the server), so the tables' snapshot needs one comparison
+    per phase instead of one per query, and :mod:`hfo_sim.engine.world` keeps each agent's
+    kickable-teammate and kickable-opponent answers for the phase.
+    """
+    _snapshot_check(f)
+    f.game.ic_frozen = True
+    f.game.ic_phase += 1
+
+
+@kernel
+def thaw_tables(f):
+    """End :func:`freeze_tables`: every later query compares the snapshot again."""
+    f.game.ic_frozen = False
 
 
 @alloc_kernel

@@ -38,7 +38,7 @@ from hfo_sim.engine.basic_move import bhv_basic_move
 from hfo_sim.engine.dribble import do_dribble
 from hfo_sim.engine.frame import copy_back, mirror_into
 from hfo_sim.engine.goalie import goalie_act
-from hfo_sim.engine.intercept import update_last_kicker
+from hfo_sim.engine.intercept import freeze_tables, thaw_tables, update_last_kicker
 from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.movement import go_to_point, turn_to_ball
@@ -144,9 +144,13 @@ def play_cycle(f, m, requested):
     """One cycle: world models, every player's command, the server. ``requested[k]``: attacker k's ball action."""
     update_world_models(f, m)
     n_off = f.game.n_off
+    freeze_tables(f)
     for k in range(n_off):
         attacker_act(f, k, attacker_action(f, k, requested[k]))
+    thaw_tables(f)
+    freeze_tables(m)
     defense_act(f, m)
+    thaw_tables(m)
     server_cycle(f)
 
 
@@ -204,8 +208,10 @@ KICK_SPEED_THR = 0.99
 def play_attackers(f, m, requested):
     """The world models and the attackers' commands of a cycle (the defense is chosen elsewhere)."""
     update_world_models(f, m)
+    freeze_tables(f)
     for k in range(f.game.n_off):
         attacker_act(f, k, attacker_action(f, k, requested[k]))
+    thaw_tables(f)
 
 
 @kernel

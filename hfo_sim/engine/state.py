@@ -139,6 +139,9 @@ GAME = np.dtype([
     ("kicks", "i4"),
     # server cycles since the field was made (not reset by trials): the phase of the see timing
     ("server_time", "i4"),
+    # the intercept snapshot is trusted without comparing while set (intercept.freeze_tables), and
+    # the frozen phase's number (the kickable answers of world.py cached in it)
+    ("ic_frozen", "b1"), ("ic_phase", "i4"),
 ], align=True)
 
 #: librcsc InterceptInfo (rcsc/player/intercept_table.h): one way for the agent to get the ball.
@@ -175,6 +178,9 @@ INTERCEPT = np.dtype([
     # PlayerIntercept's scan of this slot's player, shared by the viewers that believe the same ball
     # (intercept._pi_predict): valid, the believed ball velocity and cache size it used, the first cycle (-1 none)
     ("pi_valid", "b1"), ("pi_bvx", "f8"), ("pi_bvy", "f8"), ("pi_nbc", "i4"), ("pi_cycle", "i4"),
+    # existKickableTeammate / existKickableOpponent as this slot's agent sees them, kept for the frozen
+    # phase numbered *_phase (world.exist_kickable_teammate, exist_kickable_opponent)
+    ("kick_mate_phase", "i4"), ("kick_mate", "b1"), ("kick_opp_phase", "i4"), ("kick_opp", "b1"),
 ], align=True)
 #: the intercept snapshot: time, ball (x, y, vx, vy), noise, then per slot
 #: x, y, vx, vy, body, stamina, effort, recovery, capacity, enabled

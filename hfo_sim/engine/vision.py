@@ -326,7 +326,7 @@ def _on_pitch(x, y, margin):
             or _in_rect(x, y, g[0], g[1], g[2], g[3]))
 
 
-@alloc_kernel
+@kernel
 def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     """Neck_ScanField::calcAngleDefault: the face direction whose window of counts sums highest.
 
@@ -346,14 +346,13 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
     ch = math.cos(math.radians(0.5 * width))
     sh = math.sin(math.radians(0.5 * width))
     size = int(np.rint(shrinked / DIR_STEP))
-    window = np.empty(size, dtype=np.int64)
     tmp = left_start
     total = 0
     for i in range(size):
-        window[i] = counts[_slot(tmp)]
-        total += window[i]
+        total += int(counts[_slot(tmp)])
         tmp = normalize_angle(tmp + DIR_STEP)
-    head = 0
+    tail = left_start        # the window's oldest direction
+    slide = 0
     best = 0
     add = shrinked
     while True:
@@ -372,13 +371,14 @@ def scan_angle_default(f, k, w, nx, ny, nb, consider_pitch):
             if ok:
                 sol = angle
                 best = total
-        total -= window[head]
+        total -= int(counts[_slot(tail)])
+        tail = normalize_angle(tail + DIR_STEP)
+        if slide == size - 1:            # the direction the first slide skipped never enters the window
+            tail = normalize_angle(tail + DIR_STEP)
+        slide += 1
         add += DIR_STEP
         tmp = normalize_angle(tmp + DIR_STEP)
-        c = int(counts[_slot(tmp)])
-        window[head] = c
-        total += c
-        head = (head + 1) % size
+        total += int(counts[_slot(tmp)])
         if not add <= scan_range:
             break
     return sol

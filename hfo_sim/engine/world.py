@@ -143,13 +143,19 @@ def exist_kickable_teammate(f, k):
 
     The source walks teammatesFromBall, skips ghosts, tackling players (:func:`is_tackling`)
     and players not seen lately (never under fullstate), and answers for the first one
-    left: distance to the ball < kickable_area (1.085 m, strict), no buffer.
+    left: distance to the ball < kickable_area (1.085 m, strict), no buffer. Kept in ``f.ic[k]``
+    for the rest of a frozen phase (:func:`hfo_sim.engine.intercept.freeze_tables`).
     """
+    t = f.ic[k]
+    frozen = f.game.ic_frozen
+    if frozen and t.kick_mate_phase == f.game.ic_phase:
+        return t.kick_mate
     j = nearest_to_ball(f, k, False, True)
-    if j < 0:
-        return False
-    d = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
-    return d < P.KICKABLE_AREA
+    ok = j >= 0 and math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2) < P.KICKABLE_AREA
+    if frozen:
+        t.kick_mate = ok
+        t.kick_mate_phase = f.game.ic_phase
+    return ok
 
 
 @kernel
@@ -157,18 +163,27 @@ def exist_kickable_opponent(f, k):
     """WorldModel::existKickableOpponent (check_player_kickable): the first non-tackling opponent from the ball.
 
     Kickable if its distance to the ball < kickable_area + min(0.25, 0.02 * ball distance
-    from self) + min(0.25, 0.02 * its distance from self) (strict).
+    from self) + min(0.25, 0.02 * its distance from self) (strict). Kept like
+    :func:`exist_kickable_teammate`'s answer.
     """
+    t = f.ic[k]
+    frozen = f.game.ic_frozen
+    if frozen and t.kick_opp_phase == f.game.ic_phase:
+        return t.kick_opp
     j = nearest_to_ball(f, k, True, True)
-    if j < 0:
-        return False
-    p = f.pl[k]
-    o = f.pl[j]
-    d = math.sqrt((o.x - f.ball.x) ** 2 + (o.y - f.ball.y) ** 2)
-    d_self = math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
-    buf = (min(OPP_KICKABLE_ERROR_MAX, ball_dist_from(f, k) * OPP_KICKABLE_ERROR_RATE)
-           + min(OPP_KICKABLE_ERROR_MAX, d_self * OPP_KICKABLE_ERROR_RATE))
-    return d < P.KICKABLE_AREA + buf
+    ok = False
+    if j >= 0:
+        p = f.pl[k]
+        o = f.pl[j]
+        d = math.sqrt((o.x - f.ball.x) ** 2 + (o.y - f.ball.y) ** 2)
+        d_self = math.sqrt((o.x - p.x) ** 2 + (o.y - p.y) ** 2)
+        buf = (min(OPP_KICKABLE_ERROR_MAX, ball_dist_from(f, k) * OPP_KICKABLE_ERROR_RATE)
+               + min(OPP_KICKABLE_ERROR_MAX, d_self * OPP_KICKABLE_ERROR_RATE))
+        ok = d < P.KICKABLE_AREA + buf
+    if frozen:
+        t.kick_opp = ok
+        t.kick_opp_phase = f.game.ic_phase
+    return ok
 
 
 @kernel

@@ -260,6 +260,28 @@ def test_table_is_reused_in_a_cycle_and_recomputed_when_the_field_changes():
     assert b.intercept[0, 0]["valid"] and not b.intercept[0, 1]["valid"]
 
 
+
+
+def test_frozen_tables_skip_the_snapshot_until_thawed():
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), (30.0, 0.0, 0.0)], (10.0, 0.0), (-1.5, 0.0))
+    I.freeze_tables(f)                                  # the snapshot is compared once, here
+    r0 = I.self_reach_cycle(f, 0)
+    b.ball[0]["vx"] = -0.2                              # a change inside the frozen phase is not seen
+    assert I.self_reach_cycle(f, 0) == r0
+    I.thaw_tables(f)                                    # after it, the next query compares again
+    r1 = I.self_reach_cycle(f, 0)
+    assert r1 != r0
+    fresh_b, fresh_f = scene(1, 1, [(0.0, 0.0, 0.0), (30.0, 0.0, 0.0)], (10.0, 0.0), (-0.2, 0.0))
+    assert r1 == I.self_reach_cycle(fresh_f, 0)
+
+
+def test_a_cycle_leaves_the_tables_thawed():
+    from hfo_sim.engine import play
+
+    b, f = scene(1, 1, [(0.0, 0.0, 0.0), (30.0, 0.0, 0.0)], (10.0, 0.0), (-1.5, 0.0))
+    m = Batch(1, 1, 1, noise=False).field(0)
+    play.play_cycle(f, m, np.full(1, play.MOVE, dtype=np.int64))
+    assert not b.game[0]["ic_frozen"] and not m.game["ic_frozen"]
 # --------------------------------------------------------------------------- Body_Intercept
 
 def random_scene(rs, toward_minus_x=False):
