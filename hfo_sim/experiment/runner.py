@@ -26,7 +26,9 @@ fixed list of episode seeds drawn once per run, so every evaluation point of a
 run sees the same starts. A domain whose cores step together (HFO: ``HFOGame.many``,
 ``step_games``) plays a point's evaluation episodes at once, one core each, with the same
 results as one after another (each depends only on its seed and the frozen team); a
-point whose episodes are recorded plays them one at a time. ``eval_episodes = 0`` (Predator-Prey) averages the
+point whose episodes are recorded plays them one at a time. An episode whose every decision
+of its last play the team still makes is not played again: its outcome is reused
+(:meth:`Run.evaluate`; the same results, since a core's reset(seed) starts the same episode). ``eval_episodes = 0`` (Predator-Prey) averages the
 metric over the block of training episodes instead (no point at episode 0).
 
 Metrics: every domain's registry entry lists its metrics and how each is measured
@@ -121,6 +123,8 @@ class Run:
         self.metrics = spec.metrics
         self.metric_names = spec.metric_names
         self.success = spec.success
+        self._eval_memo = None      # per evaluation seed: (its decisions, its outcome) when last played
+        self.eval_replayed = 0      # evaluation episodes whose outcome was reused (Run.evaluate)
 
     # -- one training episode -------------------------------------------------------------
     def train_episode(self, episode: int) -> None:
@@ -188,50 +192,90 @@ class Run:
         return a
 
     # -- one greedy evaluation episode ----------------------------------------------------
-    def _eval_steps(self, core, seed: int):
+    def _eval_steps(self, core, seed: int, decisions: list | None = None):
         """A greedy evaluation episode from ``seed`` on ``core``, as a steps generator (:mod:`hfo_sim.steps`);
-        returns (status name, cycles, discounted mean reward)."""
+        returns (status name, cycles, discounted mean reward). ``decisions``: a list that receives
+        every decision made, in order, as (agent, state, action)."""
         rep, agents = self.rep, self.agents
         gamma = self.config.gamma
+        log = decisions.append if decisions is not None else None
         core.reset(seed)
         disc = 0.0
         steps = 0
         while not core.done:
-            actions = [agents[i].act(rep.encode(core.observation(i)), explore=False) for i in core.deciders()]
+            actions = []
+            for i in core.deciders():
+                s = rep.encode(core.observation(i))
+                a = agents[i].act(s, explore=False)
+                actions.append(a)
+                if log is not None:
+                    log((i, s, a))
             reward, _, _ = yield actions
             disc += reward * gamma ** steps
             steps += 1
         return status_name(core.status), core.episode_cycles, disc / max(steps, 1)
 
-    def eval_episode(self, seed: int, episode: int) -> tuple[str, int, float]:
+    def eval_episode(self, seed: int, episode: int, decisions: list | None = None) -> tuple[str, int, float]:
         """Play greedily from ``seed``; return (status name, cycles, discounted mean reward)."""
         dom = self.eval_domain
         if self.recorder is not None:
             self.recorder.begin_episode(dom, episode=episode, phase="eval")
-        result = drive(self._eval_steps(dom, seed), dom.step)
+        result = drive(self._eval_steps(dom, seed, decisions), dom.step)
         if self.recorder is not None:
             self.recorder.end_episode(dom, status=status_name(dom.status))
         return result
 
-    def eval_episodes_together(self) -> list[tuple[str, int, float]]:
-        """:meth:`eval_episode` of every evaluation seed, all played at once on ``eval_cores``.
+    def eval_episodes_together(self, which=None, decisions=None) -> list[tuple[str, int, float]]:
+        """:meth:`eval_episode` of the evaluation seeds ``which`` (indices; default all), played at once on
+        ``eval_cores`` (seed j on core j). ``decisions[j]``: the list that receives seed j's decisions.
 
         Each episode depends only on its seed and the (frozen, greedy) team, so this gives
         exactly what playing them one after another gives; the cores' engine steps of every
         round of decisions run in one call (the core class's ``step_many``).
         """
-        cores = dict(enumerate(self.eval_cores))
-        ends = drive_together({j: self._eval_steps(c, s) for (j, c), s in zip(cores.items(), self.eval_seeds)},
-                              cores, type(cores[0]).step_many)
-        return [ends[j] for j in range(len(cores))]
+        which = range(len(self.eval_seeds)) if which is None else which
+        cores = {j: self.eval_cores[j] for j in which}
+        if not cores:
+            return []
+        logs = decisions if decisions is not None else {}
+        ends = drive_together({j: self._eval_steps(cores[j], self.eval_seeds[j], logs.get(j)) for j in cores},
+                              cores, type(self.eval_cores[0]).step_many)
+        return [ends[j] for j in cores]
+
+    def _replays(self, j: int) -> bool:
+        """Whether evaluation seed j's last episode would be played again exactly: every decision of it is
+        still the one the team makes now (the states it met are the same as long as the actions are)."""
+        memo = self._eval_memo[j]
+        if memo is None:
+            return False
+        agents = self.agents
+        for i, s, a in memo[0]:
+            if agents[i].act(s, explore=False) != a:
+                return False
+        return True
 
     def evaluate(self, episode: int) -> dict[str, float]:
-        """Every metric of the domain over the greedy evaluation episodes."""
+        """Every metric of the domain over the greedy evaluation episodes.
+
+        An evaluation episode is a function of its seed and of the greedy actions taken in the
+        states it meets. So the episode of a seed whose every decision the team still makes
+        the same way is the one played last time, and its outcome is reused without playing
+        it (:meth:`_replays`); the others are played (all of them at a recorded point).
+        """
         recorded = self.recorder is not None and self.recorder.selects(episode=episode, phase="eval")
+        n = len(self.eval_seeds)
+        if self._eval_memo is None:
+            self._eval_memo = [None] * n
+        todo = list(range(n)) if recorded else [j for j in range(n) if not self._replays(j)]
+        logs = {j: [] for j in todo}
         if self.eval_cores is not None and not recorded:
-            played = self.eval_episodes_together()
+            fresh = self.eval_episodes_together(todo, logs)
         else:
-            played = [self.eval_episode(seed, episode) for seed in self.eval_seeds]
+            fresh = [self.eval_episode(self.eval_seeds[j], episode, logs[j]) for j in todo]
+        for j, result in zip(todo, fresh):
+            self._eval_memo[j] = (logs[j], result)
+        self.eval_replayed += n - len(todo)
+        played = [self._eval_memo[j][1] for j in range(n)]
         outcomes = [(status == self.success, cycles, mean_disc) for status, cycles, mean_disc in played]
         return {m.name: measure(m, outcomes) for m in self.metrics}
 
