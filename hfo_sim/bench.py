@@ -79,10 +79,13 @@ class Row:
         return self.extrapolated(result) if self.extrapolated is not None else None
 
 
-def _from_episodes(key: str, flag: str | None = None):
-    """An ``extrapolated`` function: "from N episodes" (N = result[key]) when result[flag] (or always)."""
+def _from_episodes(key: str, flag: str | None = None, whole: int | None = None):
+    """An ``extrapolated`` function: "from N episodes" (N = result[key]) when result[flag] (or always),
+    unless N is ``whole`` (then the figure is measured, not extrapolated)."""
     def source(result: dict) -> str | None:
         if flag is not None and not result.get(flag):
+            return None
+        if whole is not None and result.get(key) == whole:
             return None
         return f"from {result.get(key, '?'):,} episodes"
     return source
@@ -151,7 +154,7 @@ ROWS = (
     Row("train", "seconds", "one HFO run of the paper protocol with PSAF, its first {episodes:,} episodes",
         "{:.1f} s"),
     Row("train", "extrapolated_10000_episodes_s", "the default python -m hfo_sim.train --method psaf (10,000 "
-        "episodes)", "{:.0f} s", "< 10 min", _from_episodes("episodes")),
+        "episodes)", "{:.0f} s", "≤ 30 s", _from_episodes("episodes", whole=10_000)),
 )
 
 

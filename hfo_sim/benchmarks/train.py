@@ -1,4 +1,6 @@
-"""Timing of one HFO run of the paper's protocol with PSAF, extrapolated to the full 10,000 episodes."""
+"""Timing of one HFO run of the paper's protocol with PSAF: the whole run by default, or its first episodes
+extrapolated to the full 10,000 (an upper bound: the later evaluation points reuse more of their episodes,
+:meth:`hfo_sim.experiment.runner.Run.evaluate`)."""
 
 from __future__ import annotations
 
@@ -8,9 +10,9 @@ from hfo_sim.experiment.config import protocol_config
 from hfo_sim.experiment.runner import Run
 
 
-def bench_train(episodes: int = 200, seed: int = 0) -> dict:
+def bench_train(episodes: int = 10_000, seed: int = 0) -> dict:
     """Time the HFO paper protocol with PSAF for ``episodes`` training episodes (evaluation every 20 with
-    100 episodes, as the paper) and extrapolate linearly to the full 10,000."""
+    100 episodes, as the paper) and extrapolate linearly to the full 10,000 (exact for 10,000)."""
     run = Run(protocol_config("hfo", method="psaf", episodes=episodes), 0, seed)
     t0 = time.perf_counter()
     meta, arrays = run.execute()
