@@ -353,6 +353,40 @@ class HFOGame:
         g["prev_bx"], g["prev_by"] = b[0], b[1]
         self._begin()
 
+    # ----------------------------------------------------------- decision points
+    def snapshot(self):
+        """What the trial continues from at this point, for :meth:`restore`; None when it cannot be kept.
+
+        The field's records (players, ball, the trial with its random stream) and the macro
+        commitments: from them the engine plays on exactly as from here, whatever the game
+        plays in between (its caches are checked against the field and need nothing). A
+        Python keeper keeps state of its own, so a game with one gives None.
+        """
+        if self.done:
+            raise ValueError("snapshot() of a finished trial (or before reset()); call reset() first")
+        if self._python_keeper:
+            return None
+        i = self._index
+        return (self._batch.players[i].copy(), self._batch.ball[i:i + 1].copy(), self._batch.game[i:i + 1].copy(),
+                list(self._commit))
+
+    def restore(self, snap) -> None:
+        """Go back to a point :meth:`snapshot` took (of this game, in any trial); play goes on from there."""
+        players, ball, game, commit = snap
+        i = self._index
+        g = self._batch.game
+        phase = int(g[i]["ic_phase"])
+        self._batch.players[i] = players
+        self._batch.ball[i:i + 1] = ball
+        g[i:i + 1] = game
+        g[i]["ic_phase"] = phase          # the engine's per-phase caches are numbered forward only
+        g[i]["ic_frozen"] = False
+        self._commit = list(commit)
+        self._dec_cache = None
+        self.done = False
+        self.status = Status.IN_GAME
+        self.reward = 0.0
+
     # --------------------------------------------------------------- queries
     def kickable(self, i: int) -> bool:
         """Whether attacker i can kick the ball (within 1.03 m, centre to centre): ``kick_ok[i]``."""

@@ -110,7 +110,7 @@ def test_an_evaluation_episode_whose_decisions_all_stand_is_reused_and_gives_the
     (task,) = sweep.plan(train.configs_from_args(train.build_parser().parse_args(HFO_CASE)), 1, 1)
     reusing = Run(task.config, task.run, task.seed)
     playing = Run(task.config, task.run, task.seed)
-    playing._replays = lambda j: False                        # every episode played at every point
+    playing._first_change = lambda j: -1                      # every episode played whole at every point
     for run in (reusing, playing):
         run.points = [run.evaluate(0)]
         for ep in range(30):
@@ -118,15 +118,16 @@ def test_an_evaluation_episode_whose_decisions_all_stand_is_reused_and_gives_the
             if ep % 10 == 9:
                 run.points.append(run.evaluate(ep + 1))
     assert reusing.points == playing.points
-    assert playing.eval_replayed == 0
+    assert playing.eval_replayed == playing.eval_resumed == 0
     assert 0 < reusing.eval_replayed < 3 * 12                 # some reused, not all
+    assert reusing.eval_resumed > 0                           # some played again from a later step
 
 
 def test_an_evaluation_episode_is_played_again_once_one_of_its_decisions_changes():
     (task,) = sweep.plan(train.configs_from_args(train.build_parser().parse_args(HFO_CASE)), 1, 1)
     run = Run(task.config, task.run, task.seed)
     run.evaluate(0)
-    j = next(j for j, (decisions, _) in enumerate(run._eval_memo) if decisions)
+    j = next(j for j, (decisions, _, _) in enumerate(run._eval_memo) if decisions)
     assert run._replays(j)                                    # the same team makes the same decisions
     i, s, a = run._eval_memo[j][0][-1]                        # its last decision
     run.agents[i].set_q(s, (a + 1) % run.domain.n_actions, 1.0)   # now another action is greedy there

@@ -361,3 +361,41 @@ def test_fuzz_no_jump_no_overlap_no_false_goal(noise):
     # rcssserver's Stadium::collisions stops after 10 passes: a cluster can keep a residual far below 1 um
     assert worst_pp >= 2 * P.PLAYER_SIZE - 1e-6
     assert worst_bp >= P.PLAYER_SIZE + P.BALL_SIZE - 1e-6
+
+
+def _play_on(g, rng):
+    """Play the trial out with random ball actions from ``rng``; the per-cycle positions and the end."""
+    frames = []
+    g.cycle_hook = lambda game: frames.append(game._pl[["x", "y", "vx", "vy", "body"]].tobytes()
+                                              + game._ball.tobytes())
+    while not g.done:
+        g.step([int(a) for a in rng.integers(0, 4, size=len(g.deciders()))])
+    g.cycle_hook = None
+    return frames, g.status, g.episode_cycles
+
+
+def test_a_restored_decision_point_plays_on_exactly_as_it_did_after_other_trials():
+    g = HFOGame(offense=3, seed=5)
+    g.reset(11)
+    rng = np.random.default_rng(0)
+    while not g.done and g.episode_cycles < 8:               # a decision point a few cycles in
+        g.step([int(a) for a in rng.integers(0, 4, size=len(g.deciders()))])
+    assert not g.done
+    snap = g.snapshot()
+    first = _play_on(g, np.random.default_rng(1))
+    g.reset(12)                                              # other trials in between
+    _play_on(g, np.random.default_rng(2))
+    g.reset(13)
+    g.step([0] * len(g.deciders()))
+    phase = int(g._game["ic_phase"][0])
+    g.restore(snap)
+    assert int(g._game["ic_phase"][0]) == phase              # the engine's cache numbering goes on
+    assert _play_on(g, np.random.default_rng(1)) == first
+    g.restore(snap)                                          # and again: the snapshot is not consumed
+    assert _play_on(g, np.random.default_rng(1)) == first
+
+
+def test_a_game_with_a_python_keeper_has_no_snapshot():
+    g = HFOGame(offense=1, keeper=StillKeeper(), seed=0)
+    g.reset()
+    assert g.done or g.snapshot() is None

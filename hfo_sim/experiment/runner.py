@@ -27,8 +27,11 @@ run sees the same starts. A domain whose cores step together (HFO: ``HFOGame.man
 ``step_games``) plays a point's evaluation episodes at once, one core each, with the same
 results as one after another (each depends only on its seed and the frozen team); a
 point whose episodes are recorded plays them one at a time. An episode whose every decision
-of its last play the team still makes is not played again: its outcome is reused
-(:meth:`Run.evaluate`; the same results, since a core's reset(seed) starts the same episode). ``eval_episodes = 0`` (Predator-Prey) averages the
+of its last play the team still makes is not played again: its outcome is reused; one the
+team now plays differently from some decision on is played again from that step, on a core
+put back where it was (``core.snapshot`` / ``core.restore``). Same results: a core's
+reset(seed) starts the same episode, and restore(snap) goes on as from that point
+(:meth:`Run.evaluate`). ``eval_episodes = 0`` (Predator-Prey) averages the
 metric over the block of training episodes instead (no point at episode 0).
 
 Metrics: every domain's registry entry lists its metrics and how each is measured
@@ -123,8 +126,9 @@ class Run:
         self.metrics = spec.metrics
         self.metric_names = spec.metric_names
         self.success = spec.success
-        self._eval_memo = None      # per evaluation seed: (its decisions, its outcome) when last played
+        self._eval_memo = None      # per evaluation seed, of its last play: (decisions, outcome, stops)
         self.eval_replayed = 0      # evaluation episodes whose outcome was reused (Run.evaluate)
+        self.eval_resumed = 0       # evaluation episodes played again from a later step than their start
 
     # -- one training episode -------------------------------------------------------------
     def train_episode(self, episode: int) -> None:
@@ -192,17 +196,30 @@ class Run:
         return a
 
     # -- one greedy evaluation episode ----------------------------------------------------
-    def _eval_steps(self, core, seed: int, decisions: list | None = None):
+    def _eval_steps(self, core, seed: int, decisions: list | None = None, stops: list | None = None,
+                    resume=None):
         """A greedy evaluation episode from ``seed`` on ``core``, as a steps generator (:mod:`hfo_sim.steps`);
-        returns (status name, cycles, discounted mean reward). ``decisions``: a list that receives
-        every decision made, in order, as (agent, state, action)."""
+        returns (status name, cycles, discounted mean reward).
+
+        ``decisions``: a list that receives every decision made, in order, as (agent, state, action).
+        ``stops`` (with ``decisions``): a list that receives, before each step's decisions,
+        (``core.snapshot()``, the discounted reward so far, the steps so far, ``len(decisions)``).
+        ``resume``: such a stop of an earlier play of the same seed, to go on from (``core.restore``)
+        instead of starting with ``reset(seed)``.
+        """
         rep, agents = self.rep, self.agents
         gamma = self.config.gamma
         log = decisions.append if decisions is not None else None
-        core.reset(seed)
-        disc = 0.0
-        steps = 0
+        if resume is None:
+            core.reset(seed)
+            disc = 0.0
+            steps = 0
+        else:
+            snap, disc, steps, _ = resume
+            core.restore(snap)
         while not core.done:
+            if stops is not None:
+                stops.append((core.snapshot(), disc, steps, len(decisions)))
             actions = []
             for i in core.deciders():
                 s = rep.encode(core.observation(i))
@@ -225,9 +242,11 @@ class Run:
             self.recorder.end_episode(dom, status=status_name(dom.status))
         return result
 
-    def eval_episodes_together(self, which=None, decisions=None) -> list[tuple[str, int, float]]:
+    def eval_episodes_together(self, which=None, decisions=None, stops=None, resumes=None
+                               ) -> list[tuple[str, int, float]]:
         """:meth:`eval_episode` of the evaluation seeds ``which`` (indices; default all), played at once on
-        ``eval_cores`` (seed j on core j). ``decisions[j]``: the list that receives seed j's decisions.
+        ``eval_cores`` (seed j on core j). ``decisions[j]``, ``stops[j]``, ``resumes[j]``: seed j's
+        arguments of :meth:`_eval_steps`.
 
         Each episode depends only on its seed and the (frozen, greedy) team, so this gives
         exactly what playing them one after another gives; the cores' engine steps of every
@@ -237,22 +256,28 @@ class Run:
         cores = {j: self.eval_cores[j] for j in which}
         if not cores:
             return []
-        logs = decisions if decisions is not None else {}
-        ends = drive_together({j: self._eval_steps(cores[j], self.eval_seeds[j], logs.get(j)) for j in cores},
+        decisions, stops, resumes = decisions or {}, stops or {}, resumes or {}
+        ends = drive_together({j: self._eval_steps(cores[j], self.eval_seeds[j], decisions.get(j), stops.get(j),
+                                                   resumes.get(j)) for j in cores},
                               cores, type(self.eval_cores[0]).step_many)
         return [ends[j] for j in cores]
 
-    def _replays(self, j: int) -> bool:
-        """Whether evaluation seed j's last episode would be played again exactly: every decision of it is
-        still the one the team makes now (the states it met are the same as long as the actions are)."""
+    def _first_change(self, j: int) -> int | None:
+        """Where evaluation seed j's last play stops being what the team would play now: None when every
+        decision of it stands, else the index of the first decision the team now makes differently
+        (-1: not played yet). The states it met are the same up to there, since the actions are."""
         memo = self._eval_memo[j]
         if memo is None:
-            return False
+            return -1
         agents = self.agents
-        for i, s, a in memo[0]:
+        for k, (i, s, a) in enumerate(memo[0]):
             if agents[i].act(s, explore=False) != a:
-                return False
-        return True
+                return k
+        return None
+
+    def _replays(self, j: int) -> bool:
+        """Whether evaluation seed j's last episode would be played again exactly (:meth:`_first_change`)."""
+        return self._first_change(j) is None
 
     def evaluate(self, episode: int) -> dict[str, float]:
         """Every metric of the domain over the greedy evaluation episodes.
@@ -260,21 +285,39 @@ class Run:
         An evaluation episode is a function of its seed and of the greedy actions taken in the
         states it meets. So the episode of a seed whose every decision the team still makes
         the same way is the one played last time, and its outcome is reused without playing
-        it (:meth:`_replays`); the others are played (all of them at a recorded point).
+        it; an episode that the team now plays differently from some decision on is played
+        again from the step of that decision, the core put back where it was then
+        (``core.snapshot`` / ``core.restore``, when the core offers them), not from its start.
+        At a recorded point every episode is played whole.
         """
         recorded = self.recorder is not None and self.recorder.selects(episode=episode, phase="eval")
         n = len(self.eval_seeds)
         if self._eval_memo is None:
             self._eval_memo = [None] * n
-        todo = list(range(n)) if recorded else [j for j in range(n) if not self._replays(j)]
-        logs = {j: [] for j in todo}
-        if self.eval_cores is not None and not recorded:
-            fresh = self.eval_episodes_together(todo, logs)
+        together = self.eval_cores is not None and not recorded
+        resumable = together and callable(getattr(self.eval_cores[0], "snapshot", None))
+        todo, decisions, stops, resumes = [], {}, {}, {}
+        for j in range(n):
+            k = -1 if recorded else self._first_change(j)
+            if k is None:
+                continue
+            todo.append(j)
+            decisions[j], stops[j] = [], ([] if resumable else None)
+            memo = self._eval_memo[j]
+            if k >= 0 and resumable and memo[2]:
+                t = max(t for t, stop in enumerate(memo[2]) if stop[3] <= k)      # the step of decision k
+                if memo[2][t][0] is not None:
+                    decisions[j] = memo[0][:memo[2][t][3]]
+                    stops[j] = memo[2][:t]
+                    resumes[j] = memo[2][t]
+        if together:
+            fresh = self.eval_episodes_together(todo, decisions, stops, resumes)
         else:
-            fresh = [self.eval_episode(self.eval_seeds[j], episode, logs[j]) for j in todo]
+            fresh = [self.eval_episode(self.eval_seeds[j], episode, decisions[j]) for j in todo]
         for j, result in zip(todo, fresh):
-            self._eval_memo[j] = (logs[j], result)
+            self._eval_memo[j] = (decisions[j], result, stops[j])
         self.eval_replayed += n - len(todo)
+        self.eval_resumed += len(resumes)
         played = [self._eval_memo[j][1] for j in range(n)]
         outcomes = [(status == self.success, cycles, mean_disc) for status, cycles, mean_disc in played]
         return {m.name: measure(m, outcomes) for m in self.metrics}
