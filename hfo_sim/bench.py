@@ -153,6 +153,9 @@ ROWS = (
     Row("report", "make_report_s", "the report of a synthetic sweep", "{:.1f} s"),
     Row("train", "seconds", "one HFO run of the paper protocol with PSAF, its first {episodes:,} episodes",
         "{:.1f} s"),
+    Row("train", "eval_reused_share", "  of its evaluation episodes, reused whole (Run.evaluate)", "{:.1%}"),
+    Row("train", "eval_resumed_share", "  of its evaluation episodes, played again from a changed decision",
+        "{:.1%}"),
     Row("train", "extrapolated_10000_episodes_s", "the default python -m hfo_sim.train --method psaf (10,000 "
         "episodes)", "{:.0f} s", "≤ 30 s", _from_episodes("episodes", whole=10_000)),
 )

@@ -18,7 +18,9 @@ def bench_train(episodes: int = 10_000, seed: int = 0) -> dict:
     meta, arrays = run.execute()
     dt = time.perf_counter() - t0
     cycles = int(arrays["train_cycles"].sum())
+    n_eval = len(arrays["eval_episode"]) * len(run.eval_seeds)
     return {"episodes": episodes, "seconds": round(dt, 2),
             "train_cycles": cycles,
+            "eval_reused_share": run.eval_replayed / n_eval, "eval_resumed_share": run.eval_resumed / n_eval,
             "extrapolated_10000_episodes_s": round(dt * 10_000 / episodes, 1),
             "final_gp": float(arrays["metric_gp"][-1])}
