@@ -118,8 +118,8 @@ def test_an_evaluation_episode_whose_decisions_all_stand_is_reused_and_gives_the
             if ep % 10 == 9:
                 run.points.append(run.evaluate(ep + 1))
     assert reusing.points == playing.points
-    assert playing.eval_replayed == playing.eval_resumed == 0
-    assert 0 < reusing.eval_replayed < 3 * 12                 # some reused, not all
+    assert playing.eval_reused == playing.eval_resumed == 0
+    assert 0 < reusing.eval_reused < 3 * 12                 # some reused, not all
     assert reusing.eval_resumed > 0                           # some played again from a later step
 
 
@@ -127,12 +127,12 @@ def test_an_evaluation_episode_is_played_again_once_one_of_its_decisions_changes
     (task,) = sweep.plan(train.configs_from_args(train.build_parser().parse_args(HFO_CASE)), 1, 1)
     run = Run(task.config, task.run, task.seed)
     run.evaluate(0)
-    j = next(j for j, (decisions, _, _) in enumerate(run._eval_memo) if decisions)
-    assert run._replays(j)                                    # the same team makes the same decisions
-    i, s, a = run._eval_memo[j][0][-1]                        # its last decision
+    j = next(j for j, play in enumerate(run._eval_memo) if play.decisions)
+    assert run._first_change(j) is None                      # the same team makes the same decisions
+    i, s, a = run._eval_memo[j].decisions[-1]                 # its last decision
     run.agents[i].set_q(s, (a + 1) % run.domain.n_actions, 1.0)   # now another action is greedy there
-    assert not run._replays(j)
-    before = run.eval_replayed
+    assert run._first_change(j) is not None
+    before = run.eval_reused
     run.evaluate(0)
-    assert run.eval_replayed - before <= len(run.eval_seeds) - 1     # seed j was played again ...
-    assert any(d[0] == i and d[1].key == s.key and d[2] != a for d in run._eval_memo[j][0])   # ... deciding anew
+    assert run.eval_reused - before <= len(run.eval_seeds) - 1     # seed j was played again ...
+    assert any(d[0] == i and d[1].key == s.key and d[2] != a for d in run._eval_memo[j].decisions)   # ... deciding anew

@@ -21,6 +21,6 @@ def bench_train(episodes: int = 10_000, seed: int = 0) -> dict:
     n_eval = len(arrays["eval_episode"]) * len(run.eval_seeds)
     return {"episodes": episodes, "seconds": round(dt, 2),
             "train_cycles": cycles,
-            "eval_reused_share": run.eval_replayed / n_eval, "eval_resumed_share": run.eval_resumed / n_eval,
+            "eval_reused_share": run.eval_reused / n_eval, "eval_resumed_share": run.eval_resumed / n_eval,
             "extrapolated_10000_episodes_s": round(dt * 10_000 / episodes, 1),
             "final_gp": float(arrays["metric_gp"][-1])}

@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -54,6 +54,23 @@ from hfo_sim.constants import status_name
 from hfo_sim.steps import drive, drive_together
 
 from .config import LEARNERS, RunConfig
+
+
+class Stop(NamedTuple):
+    """An evaluation episode just before one step's decisions: what :meth:`Run._eval_steps` goes on from."""
+
+    snapshot: object          # core.snapshot() (None: the core cannot be put back here)
+    disc: float               # the discounted reward so far
+    steps: int                # the steps so far
+    n_decisions: int          # the decisions made before this step
+
+
+class EvalPlay(NamedTuple):
+    """The last play of one evaluation seed."""
+
+    decisions: list           # (agent, state, action) of every decision, in order
+    outcome: tuple            # (status name, cycles, discounted mean reward)
+    stops: list | None        # a Stop before each step (None: the core has no snapshot)
 
 
 def make_team(config: RunConfig, n_agents: int, n_actions: int, rngs):
@@ -126,8 +143,8 @@ class Run:
         self.metrics = spec.metrics
         self.metric_names = spec.metric_names
         self.success = spec.success
-        self._eval_memo = None      # per evaluation seed, of its last play: (decisions, outcome, stops)
-        self.eval_replayed = 0      # evaluation episodes whose outcome was reused (Run.evaluate)
+        self._eval_memo = None      # per evaluation seed, its last EvalPlay
+        self.eval_reused = 0        # evaluation episodes whose outcome was reused, not played (Run.evaluate)
         self.eval_resumed = 0       # evaluation episodes played again from a later step than their start
 
     # -- one training episode -------------------------------------------------------------
@@ -202,9 +219,8 @@ class Run:
         returns (status name, cycles, discounted mean reward).
 
         ``decisions``: a list that receives every decision made, in order, as (agent, state, action).
-        ``stops`` (with ``decisions``): a list that receives, before each step's decisions,
-        (``core.snapshot()``, the discounted reward so far, the steps so far, ``len(decisions)``).
-        ``resume``: such a stop of an earlier play of the same seed, to go on from (``core.restore``)
+        ``stops`` (with ``decisions``): a list that receives a :class:`Stop` before each step's decisions.
+        ``resume``: a Stop of an earlier play of the same seed, to go on from (``core.restore``)
         instead of starting with ``reset(seed)``.
         """
         rep, agents = self.rep, self.agents
@@ -215,11 +231,11 @@ class Run:
             disc = 0.0
             steps = 0
         else:
-            snap, disc, steps, _ = resume
-            core.restore(snap)
+            core.restore(resume.snapshot)
+            disc, steps = resume.disc, resume.steps
         while not core.done:
             if stops is not None:
-                stops.append((core.snapshot(), disc, steps, len(decisions)))
+                stops.append(Stop(core.snapshot(), disc, steps, len(decisions)))
             actions = []
             for i in core.deciders():
                 s = rep.encode(core.observation(i))
@@ -270,14 +286,10 @@ class Run:
         if memo is None:
             return -1
         agents = self.agents
-        for k, (i, s, a) in enumerate(memo[0]):
+        for k, (i, s, a) in enumerate(memo.decisions):
             if agents[i].act(s, explore=False) != a:
                 return k
         return None
-
-    def _replays(self, j: int) -> bool:
-        """Whether evaluation seed j's last episode would be played again exactly (:meth:`_first_change`)."""
-        return self._first_change(j) is None
 
     def evaluate(self, episode: int) -> dict[str, float]:
         """Every metric of the domain over the greedy evaluation episodes.
@@ -304,21 +316,21 @@ class Run:
             todo.append(j)
             decisions[j], stops[j] = [], ([] if resumable else None)
             memo = self._eval_memo[j]
-            if k >= 0 and resumable and memo[2]:
-                t = max(t for t, stop in enumerate(memo[2]) if stop[3] <= k)      # the step of decision k
-                if memo[2][t][0] is not None:
-                    decisions[j] = memo[0][:memo[2][t][3]]
-                    stops[j] = memo[2][:t]
-                    resumes[j] = memo[2][t]
+            if k >= 0 and resumable and memo.stops:
+                t = max(t for t, stop in enumerate(memo.stops) if stop.n_decisions <= k)   # the step of decision k
+                if memo.stops[t].snapshot is not None:
+                    decisions[j] = memo.decisions[:memo.stops[t].n_decisions]
+                    stops[j] = memo.stops[:t]
+                    resumes[j] = memo.stops[t]
         if together:
             fresh = self.eval_episodes_together(todo, decisions, stops, resumes)
         else:
             fresh = [self.eval_episode(self.eval_seeds[j], episode, decisions[j]) for j in todo]
         for j, result in zip(todo, fresh):
-            self._eval_memo[j] = (decisions[j], result, stops[j])
-        self.eval_replayed += n - len(todo)
+            self._eval_memo[j] = EvalPlay(decisions[j], result, stops[j])
+        self.eval_reused += n - len(todo)
         self.eval_resumed += len(resumes)
-        played = [self._eval_memo[j][1] for j in range(n)]
+        played = [self._eval_memo[j].outcome for j in range(n)]
         outcomes = [(status == self.success, cycles, mean_disc) for status, cycles, mean_disc in played]
         return {m.name: measure(m, outcomes) for m in self.metrics}
 
