@@ -137,6 +137,9 @@ class HFOGame:
         self._bxv = self._ball["x"]
         self._byv = self._ball["y"]
         self._game = self._batch.game[b:b + 1]
+        self._time = self._game["time"]          # views of the trial's cycle and status (read every step)
+        self._status = self._game["status"]
+        self._kicked = self._pl["kicked"]
         self._f = self._batch.field(b)
         self._m = self._mirror.field(b)
         self._fields = self._batch.arrays
@@ -248,7 +251,7 @@ class HFOGame:
 
     @property
     def episode_cycles(self) -> int:
-        return int(self._game["time"][0])
+        return int(self._time[0])
 
     # ------------------------------------------------------------------ setup
     #: warm start: the fallback shot of agent2d's ShootGenerator an HFO attacker holds after its first shots
@@ -367,8 +370,8 @@ class HFOGame:
         if self._python_keeper:
             return None
         i = self._index
-        return (self._batch.players[i].copy(), self._batch.ball[i:i + 1].copy(), self._batch.game[i:i + 1].copy(),
-                list(self._commit))
+        players, ball, game = self._batch.record_bytes
+        return players[i].copy(), ball[i].copy(), game[i].copy(), list(self._commit)
 
     def restore(self, snap) -> None:
         """Go back to a point :meth:`snapshot` took (of this game, in any trial); play goes on from there."""
@@ -376,9 +379,10 @@ class HFOGame:
         i = self._index
         g = self._batch.game
         phase = int(g[i]["ic_phase"])
-        self._batch.players[i] = players
-        self._batch.ball[i:i + 1] = ball
-        g[i:i + 1] = game
+        raw = self._batch.record_bytes
+        raw[0][i] = players
+        raw[1][i] = ball
+        raw[2][i] = game
         g[i]["ic_phase"] = phase          # the engine's per-phase caches are numbered forward only
         g[i]["ic_frozen"] = False
         self._commit = list(commit)
@@ -397,7 +401,7 @@ class HFOGame:
         return dx * dx + dy * dy <= _KICKABLE2
 
     def _engine_deciders(self) -> list[int]:
-        t = int(self._game["time"][0])
+        t = int(self._time[0])
         if self._dec_cache is None or self._dec_time != t:
             row = self._dec1[0]
             row[0] = _play.deciders(self._f, row[1:])
@@ -406,7 +410,7 @@ class HFOGame:
 
     def _cache_deciders(self, row, t: int) -> None:
         """Keep the deciders of cycle ``t``; ``row``: their count, then the attackers."""
-        self._dec_cache = [int(i) for i in row[1:1 + row[0]]]
+        self._dec_cache = row[1:1 + int(row[0])].tolist()
         self._dec_time = t
 
     def deciders(self) -> list[int]:
@@ -502,12 +506,12 @@ class HFOGame:
             for i, c in enumerate(self._commit):
                 if c is None:
                     continue
-                left = c[1] - (1 if self._pl["kicked"][i] else 0)
-                if left <= 0 or not self._pl["kicked"][i] or not ko[i]:
+                left = c[1] - (1 if self._kicked[i] else 0)
+                if left <= 0 or not self._kicked[i] or not ko[i]:
                     self._commit[i] = None
                 else:
                     self._commit[i] = (c[0], left)
-        status = int(self._game["status"][0])
+        status = int(self._status[0])
         if status != 0:
             self.status = Status(status)
             self.done = True
@@ -616,7 +620,7 @@ def _advance_compiled(games, chosen) -> None:
     _play.run_fields_to_decision(g0._fields, g0._mirrors, which, req, MAX_RUN_CYCLES, dec)
     for j, g in enumerate(games):
         g._after_cycle()
-        g._cache_deciders(dec[j], int(g._game["time"][0]))
+        g._cache_deciders(dec[j], int(g._time[0]))
         if not g.done and not g._dec_cache:
             raise RuntimeError(f"no decision and no end within {MAX_RUN_CYCLES} cycles")
 

@@ -86,12 +86,13 @@ import numpy as np
 from hfo_sim.engine import params as P
 from hfo_sim.engine.geom import (DEG2RAD, RAD2DEG, atan2_deg, calc_first_term_geom_series, inertia_n_step_distance,
                                  inertia_n_step_point, normalize_angle)
-from hfo_sim.engine.jit import alloc_kernel, kernel
+from hfo_sim.engine.jit import kernel, stack_array
 from hfo_sim.engine.movement import DASH_DIR_MIN, DASH_DIR_STEP, N_DASH_DIRS, go_to_point, turn_to_point
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, dash_dir_rate, discretize_dash_angle,
                                         effective_turn, kick_rate, player_inertia_point, safety_dash_power,
                                         stamina_simulate_dash, stamina_simulate_wait)
-from hfo_sim.engine.state import INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT
+from hfo_sim.engine.state import (INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT, MAX_SLOTS,
+                                  MAX_SLOTS2)
 from hfo_sim.engine.strategy import wm_ball_velocity
 from hfo_sim.engine.world import (command_dash, command_turn, exist_kickable_opponent, exist_kickable_teammate,
                                   is_kickable, tackle_penalty)
@@ -1271,12 +1272,12 @@ def _sort_info(info, n):
                 break
 
 
-@alloc_kernel
+@kernel
 def _self_predict(f, k, max_cycle, info):
     """SelfInterceptV13::predict: one step, short steps, long steps, sorted. Returns the list size."""
     p = f.pl[k]
     save_recovery = p.capacity != 0.0
-    tmp = np.empty((_TMP_MAX, _N_C))
+    tmp = stack_array((_TMP_MAX, _N_C), np.float64)
     n = _I0
     n = _predict_one_step(f, k, info, n, tmp)
     n = _predict_short_step(f, k, max_cycle, save_recovery, info, n, tmp)
@@ -1297,15 +1298,14 @@ LK_NEAREST_MARGIN = 3.0                      # ... the nearest by 3 m, within ki
 LK_KICKABLE_MOVE = P.KICKABLE_AREA + P.REAL_SPEED_MAX * P.PLAYER_DECAY ** 2
 
 
-@alloc_kernel
+@kernel
 def _last_kicker(f, k, vx, vy):
     """The new lastKickerSide of agent k (WorldModel::updateLastKicker in PlayOn); (vx, vy) the believed ball velocity."""
     p = f.pl[k]
     side = p.last_kicker_side
     if p.kicked:
         return p.side
-    n = f.pl.shape[0]
-    order = np.empty(2 * n, np.int64)
+    order = stack_array(MAX_SLOTS2, np.int64)
     nm = _sorted_from_ball(f, k, _TEAMMATES, order)
     no = _sorted_from_ball(f, k, _OPPONENTS, order[nm:])
     n_all = nm + no
@@ -1500,11 +1500,11 @@ def thaw_tables(f):
     f.game.ic_frozen = False
 
 
-@alloc_kernel
+@kernel
 def _predict_players(f, k, bc, nbc, opponents):
     """InterceptTable::predictOpponent / predictTeammate for viewer k."""
     t = f.ic[k]
-    order = np.empty(f.pl.shape[0], np.int64)
+    order = stack_array(MAX_SLOTS, np.int64)
     n = _sorted_from_ball(f, k, opponents, order)
     kickable = exist_kickable_opponent(f, k) if opponents else exist_kickable_teammate(f, k)
     if kickable:
@@ -1546,7 +1546,7 @@ def _predict_players(f, k, bc, nbc, opponents):
             t.mate_reach = min_cycle
 
 
-@alloc_kernel
+@kernel
 def _compute_table(f, k):
     """InterceptTable::update for the agent in slot k (clear, ball cache, self, opponents, teammates)."""
     t = f.ic[k]
@@ -1565,7 +1565,7 @@ def _compute_table(f, k):
     t.long_pending = False
     t.ball_vx, t.ball_vy = wm_ball_velocity(f, k)
     t.last_kicker_side = f.pl[k].last_kicker_side
-    bc = np.empty((BALL_CACHE_LEN, 2))
+    bc = stack_array((BALL_CACHE_LEN, 2), np.float64)
     nbc = _create_ball_cache(f, k, bc)
     # predictSelf
     if is_kickable(f, k):
@@ -1875,14 +1875,14 @@ def _best_intercept(f, k, save_recovery):
     return 0
 
 
-@alloc_kernel
+@kernel
 def _kickable_opponent_check(f, k):
     """Body_Intercept2009::doKickableOpponentCheck: an opponent can kick a ball within 2 m and stands farther from
     our goal than us → go to where it will be next cycle (Body_GoToPoint(..., 0.1, 100, -1, 1, true, 15))."""
     p = f.pl[k]
     b = f.ball
     if math.sqrt((b.x - p.x) ** 2 + (b.y - p.y) ** 2) < BI_OPP_CHECK_BALL_DIST and exist_kickable_opponent(f, k):
-        order = np.empty(f.pl.shape[0], np.int64)
+        order = stack_array(MAX_SLOTS, np.int64)
         n = _sorted_from_ball(f, k, _OPPONENTS, order)
         if n > 0:
             o = f.pl[order[0]]

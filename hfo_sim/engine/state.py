@@ -187,6 +187,11 @@ INTERCEPT = np.dtype([
 INTERCEPT_SNAP_HEAD = 6
 INTERCEPT_SNAP_SLOT = 11
 
+#: the most player slots a field can have (HFO's 10 attackers and 11 defenders): the size of the
+#: kernels' per-slot working arrays (hfo_sim.engine.jit.stack_array)
+MAX_SLOTS = len(P.HFO_OFFENSE_ORDER) + len(P.HFO_DEFENSE_ORDER)
+MAX_SLOTS2 = 2 * MAX_SLOTS
+
 #: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records;
 #: ``ic`` (n_slots,) INTERCEPT records, ``ic_info`` (n_slots, INTERCEPT_INFO_MAX) INTERCEPT_INFO
 #: records and ``ic_snap`` the float snapshot they were computed from.
@@ -206,6 +211,9 @@ class Batch:
 
     def __init__(self, n_fields: int, n_off: int, n_def: int, frames_per_trial: int = 200,
                  untouched_time: int = 100, noise: bool = True, offense_on_ball: int = 0):
+        if not 0 <= n_off <= len(P.HFO_OFFENSE_ORDER) or not 0 <= n_def <= len(P.HFO_DEFENSE_ORDER):
+            raise ValueError(f"a field holds 0 to {len(P.HFO_OFFENSE_ORDER)} attackers and 0 to "
+                             f"{len(P.HFO_DEFENSE_ORDER)} defenders, got {n_off} and {n_def}")
         n = n_off + n_def
         self.n_fields = n_fields
         self.n_off = n_off
@@ -245,6 +253,11 @@ class Batch:
         g["untouched_time"] = untouched_time
         g["noise"] = 1.0 if noise else 0.0
         g["offense_on_ball"] = offense_on_ball
+        #: the bytes of each field's player, ball and game records, (B, bytes) uint8 views of the
+        #: arrays above: a field's records copied or put back in one memory copy each (numpy copies
+        #: a structured record field by field, about ten times slower)
+        self.record_bytes = tuple(a.view(np.uint8).reshape(n_fields, -1)
+                                  for a in (self.players, self.ball, self.game))
 
     def field(self, b: int) -> Field:
         """The Python view of field b (records are views: writes go to the batch)."""

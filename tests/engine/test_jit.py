@@ -29,3 +29,73 @@ def test_trials_free_every_array_they_make():
     assert made > 0                                  # the trials did allocate (the statistics are on)
     assert after.free - before.free == made
     assert after.mi_alloc - before.mi_alloc == after.mi_free - before.mi_free
+
+
+# --- stack_array: working arrays in the kernel's stack frame --------------------------------------
+from numba import njit                                       # noqa: E402
+
+from hfo_sim.engine.jit import kernel, stack_array           # noqa: E402
+from hfo_sim.engine.state import MAX_SLOTS, Batch            # noqa: E402
+
+_ROWS, _COLS, _N = 7, 3, 5
+
+
+@kernel
+def _fill_and_sum(x):
+    """Fills a (7, 3) float and a (5,) int stack array, hands them to another kernel, sums them."""
+    a = stack_array((_ROWS, _COLS), np.float64)
+    b = stack_array(_N, np.int64)
+    for i in range(_ROWS):
+        for j in range(_COLS):
+            a[i, j] = i * x + j
+    for i in range(_N):
+        b[i] = 10 * i
+    return _total(a, b[1:]) + a.shape[0] * 1000 + a.shape[1] * 100 + b.shape[0] * 10
+
+
+@kernel
+def _total(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            s += a[i, j]
+    for i in range(b.shape[0]):
+        s += b[i]
+    return s
+
+
+@njit(_nrt=False)
+def _many_calls(n):
+    s = 0.0
+    for k in range(n):
+        s += _fill_and_sum(float(k % 3))
+    return s
+
+
+def _expected(x):
+    return (sum(i * x + j for i in range(_ROWS) for j in range(_COLS)) + sum(10 * i for i in range(1, _N))
+            + _ROWS * 1000 + _COLS * 100 + _N * 10)
+
+
+def test_a_stack_array_has_its_shape_and_holds_what_is_written():
+    # hand computed: 3 * (0+1+...+6) * x + 7 * (0+1+2) = 63 x + 21; ints 10+20+30+40 = 100; shapes 7000+300+50
+    assert _fill_and_sum(2.0) == 63 * 2 + 21 + 100 + 7350 == _expected(2.0)
+    assert _fill_and_sum(0.5) == _expected(0.5)
+
+
+def test_a_stack_array_in_a_loop_reuses_its_space():
+    # a million calls would overflow the stack (8 MB) by far if each took 208 bytes more
+    n = 1_000_000
+    assert _many_calls(n) == sum(_expected(float(k)) * len(range(k, n, 3)) for k in range(3))
+
+
+def test_a_batch_has_no_more_slots_than_the_kernels_working_arrays():
+    assert MAX_SLOTS == 21                                  # HFO: 10 attackers and 11 defenders at most
+    Batch(1, 10, 11)
+    for n_off, n_def in ((11, 1), (3, 12), (-1, 1)):
+        try:
+            Batch(1, n_off, n_def)
+        except ValueError as e:
+            assert "attackers" in str(e) and f"got {n_off} and {n_def}" in str(e)
+        else:
+            raise AssertionError(f"Batch(1, {n_off}, {n_def}) was allowed")
