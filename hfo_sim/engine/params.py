@@ -181,6 +181,3 @@ def _dash_distance_table():
 
 DASH_DISTANCE_TABLE, CYCLES_TO_REACH_MAX_SPEED = _dash_distance_table()
 DASH_DISTANCE_TABLE.setflags(write=False)
-
-# --- this project's choices (not server parameters) ------------------------------------------------
-MAX_PLAYERS = 11                  # slots per field: offense first, then defense
