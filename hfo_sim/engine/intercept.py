@@ -91,8 +91,7 @@ from hfo_sim.engine.movement import DASH_DIR_MIN, DASH_DIR_STEP, N_DASH_DIRS, go
 from hfo_sim.engine.player_type import (cycles_to_reach_distance, dash_dir_rate, discretize_dash_angle,
                                         effective_turn, kick_rate, player_inertia_point, safety_dash_power,
                                         stamina_simulate_dash, stamina_simulate_wait)
-from hfo_sim.engine.state import (INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT, MAX_SLOTS,
-                                  MAX_SLOTS2)
+from hfo_sim.engine.state import INFO_EXHAUST, INFO_NORMAL, INTERCEPT_SNAP_HEAD, INTERCEPT_SNAP_SLOT, MAX_SLOTS
 from hfo_sim.engine.strategy import wm_ball_velocity
 from hfo_sim.engine.world import (command_dash, command_turn, exist_kickable_opponent, exist_kickable_teammate,
                                   is_kickable, tackle_penalty)
@@ -1305,7 +1304,7 @@ def _last_kicker(f, k, vx, vy):
     side = p.last_kicker_side
     if p.kicked:
         return p.side
-    order = stack_array(MAX_SLOTS2, np.int64)
+    order = stack_array(MAX_SLOTS, np.int64)       # k's teammates, then its opponents: at most n - 1 slots
     nm = _sorted_from_ball(f, k, _TEAMMATES, order)
     no = _sorted_from_ball(f, k, _OPPONENTS, order[nm:])
     n_all = nm + no

@@ -190,7 +190,6 @@ INTERCEPT_SNAP_SLOT = 11
 #: the most player slots a field can have (HFO's 10 attackers and 11 defenders): the size of the
 #: kernels' per-slot working arrays (hfo_sim.engine.jit.stack_array)
 MAX_SLOTS = len(P.HFO_OFFENSE_ORDER) + len(P.HFO_DEFENSE_ORDER)
-MAX_SLOTS2 = 2 * MAX_SLOTS
 
 #: One field inside a kernel: ``pl`` the (n_slots,) player records, ``ball`` and ``game`` records;
 #: ``ic`` (n_slots,) INTERCEPT records, ``ic_info`` (n_slots, INTERCEPT_INFO_MAX) INTERCEPT_INFO
