@@ -87,8 +87,10 @@ def test_hfo_evaluation_played_together_equals_one_episode_after_another():
 
 
 #: the run file digest of HFO_CASE (first pinned at commit f9cfec7, before evaluations were played together;
-#: re-pinned when the attackers' vision changed their passes, with the together/alone equality above)
-HFO_BEFORE = "1cfe287e013e5f8c"
+#: re-pinned when the attackers' vision changed their passes, and again when their see synchronisation
+#: (librcsc SeeState) and librcsc's angleFromSelf changed their views and passes, each time with the
+#: together/alone equality above)
+HFO_BEFORE = "27c6c2808a8b809e"
 
 
 def test_a_recorded_hfo_run_plays_its_unrecorded_evaluations_together_and_gives_the_same_file(tmp_path):

@@ -71,7 +71,8 @@ from hfo_sim.engine.geom import (angle_diff, atan2_deg, calc_first_term_geom_ser
 from hfo_sim.engine.jit import alloc_kernel, kernel
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.vision import dir_range_count
-from hfo_sim.engine.world import is_kickable, is_opponent, is_teammate, self_kick_rate, sorted_from
+from hfo_sim.engine.world import (is_kickable, is_opponent, is_teammate, player_angle_from_self, self_kick_rate,
+                                  sorted_from)
 
 # --- route record columns ------------------------------------------------------------------------
 R_TYPE = 0        # DIRECT, LEAD or THROUGH
@@ -203,21 +204,21 @@ def can_kick_by_one_step(f, k, first_speed, target_angle):
 def verify_direct_pass(f, k, tx, ty, target_dist, target_angle, first_speed):
     """Force_Pass::verify_direct_pass: no opponent within 3 m of the target or able to cut the line in time.
 
-    Opponents more than 100 degrees (as seen from the kicker) off the pass are ignored. For
+    Opponents more than 100 degrees off the pass as their ``angleFromSelf()`` gives it are
+    ignored: that angle is always 0 (:func:`hfo_sim.engine.world.player_angle_from_self`), so
+    every opponent is ignored when the pass points more than 100 degrees from +x. For
     the others, taken in the frame of the ball after one cycle, one between the start and
     the target fails the pass if its distance to the line less the kickable area and 0.1 is
     negative, or if it could cover that distance (1 m/cycle) before the ball passes it.
     """
     fvx, fvy = polar(first_speed, target_angle)
     next_speed = first_speed * P.BALL_DECAY
-    sx = f.pl[k].x
-    sy = f.pl[k].y
     virtual_dash = 0.0   # player_dash_speed * 0.8 * min(5, posCount) with posCount 0
     for j in range(f.pl.shape[0]):
         if not is_opponent(f, k, j):
             continue
         o = f.pl[j]
-        if angle_diff(atan2_deg(o.y - sy, o.x - sx), target_angle) > VERIFY_ANGLE_THR:
+        if angle_diff(player_angle_from_self(f, k, j), target_angle) > VERIFY_ANGLE_THR:
             continue
         if dist2(o.x, o.y, tx, ty) < VERIFY_ON_TARGET_DIST2:
             return False
@@ -317,9 +318,9 @@ def _direct_first_speed(receiver_dist):
 def create_direct_pass(f, k, r, routes, n):
     """Force_Pass::create_direct_pass: up to three direct passes to receiver slot r; returns the new count.
 
-    Receiver inside the pitch less 3 m, 6 to 40 m from the kicker, not a back pass (unless
-    within 40 degrees of straight ahead or well in front of our defense line) and not deep in
-    our half. The first speed makes the ball arrive at the receiver's predicted position with
+    Receiver inside the pitch less 3 m, 6 to 40 m from the kicker and not deep in our half.
+    (The source's back-pass test reads the receiver's ``angleFromSelf()``, always 0 in librcsc:
+    within 40 degrees, so it never rejects; :func:`hfo_sim.engine.world.player_angle_from_self`.) The first speed makes the ball arrive at the receiver's predicted position with
     1.5 m/cycle (less if that needs more than 3.0). Then the same with first speed * decay at
     the receiver's distance, the angle turned by +/- the angle the kickable area subtends.
     """
@@ -333,7 +334,8 @@ def create_direct_pass(f, k, r, routes, n):
     if d_self < DIRECT_MIN_DIST:
         return n
     if rp.x < s.x + 5.0:
-        if abs(atan2_deg(rp.y - s.y, rp.x - s.x)) < 40.0 or (rp.x > our_defense_line_x(f, k) + 10.0 and rp.x > 0.0):
+        # the back-pass test; angleFromSelf() is always 0 (world.player_angle_from_self), so it never rejects
+        if abs(player_angle_from_self(f, k, r)) < 40.0 or (rp.x > our_defense_line_x(f, k) + 10.0 and rp.x > 0.0):
             pass
         else:
             return n
@@ -457,7 +459,8 @@ def create_through_pass(f, k, r, routes, n):
     """Force_Pass::create_through_pass: passes into the space in front of the receiver.
 
     Receiver onside (0.5 m behind the offside line), not behind the kicker by 10 m, within 35 m
-    in y, not too far behind the lines, not more than 135 degrees off straight ahead. Targets:
+    in y, not too far behind the lines (the source's "more than 135 degrees off straight ahead"
+    test reads ``angleFromSelf()``, always 0, and never rejects). Targets:
     receiver + 5, 9, ..., 25 m along directions -20, -10, ..., 20 degrees, inside the pitch less
     3 m, 3 m ahead of the kicker, at most 45 m from the ball and farther from it than the
     dash; the ball must arrive (end speed from 0.81 down by 0.1) after the receiver could dash
@@ -477,7 +480,7 @@ def create_through_pass(f, k, r, routes, n):
         return n
     if offside < 30.0 and rp.x < offside - 15.0:
         return n
-    if abs(atan2_deg(rp.y - s.y, rp.x - s.x)) > 135.0:
+    if abs(player_angle_from_self(f, k, r)) > 135.0:      # always 0 (world.player_angle_from_self)
         return n
     dash_angle = THROUGH_MIN_ANGLE
     for i in range(THROUGH_ANGLE_LOOP):

@@ -69,7 +69,8 @@ from hfo_sim.engine.kick_table import calc_max_velocity
 from hfo_sim.engine.kicking import smart_kick
 from hfo_sim.engine.player_type import cycles_to_reach_distance, player_inertia_point
 from hfo_sim.engine.strategy import wm_ball_velocity
-from hfo_sim.engine.world import is_kickable, is_tackling, opponent_goalie, self_kick_rate, sorted_from
+from hfo_sim.engine.world import (is_kickable, is_tackling, opponent_goalie, player_angle_from_self, self_kick_rate,
+                                  sorted_from)
 
 # --- course record columns --------------------------------------------------------------------
 C_TX = 0            # target point on the goal line
@@ -249,7 +250,9 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
 
     Writes the course in row n of ``courses``; returns True when it is kept (the caller then
     counts it). A ball reaching the target in one step is always kept; otherwise every
-    opponent not tackling in front of the course (|move angle - its direction from the kicker| <= 90),
+    opponent not tackling "in front of the course" (|move angle - its angleFromSelf()| <= 90; that angle
+    is always 0 in librcsc, :func:`hfo_sim.engine.world.player_angle_from_self`, so no opponent is
+    checked for a course more than 90 degrees from +x),
     not behind x = 6 and within the penalty-area width, is checked: the goalie with
     :func:`maybe_goalie_catch`, field players with :func:`opponent_can_reach`.
     ``opp_slots[:n_opp]``: the opponents sorted by distance from the kicker (opponentsFromSelf).
@@ -272,8 +275,6 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
         return True
     opponent_x_thr = _THEIR_PENALTY_AREA_LINE_X - OPPONENT_X_BACK
     opponent_y_thr = P.PENALTY_AREA_HALF_WIDTH
-    sx = f.pl[k].x
-    sy = f.pl[k].y
     for m in range(n_opp):
         o = opp_slots[m]
         op = f.pl[o]
@@ -283,7 +284,7 @@ def create_shoot(f, k, fbx, fby, tx, ty, first_ball_speed, ball_move_angle, ball
             continue
         if abs(op.y) > opponent_y_thr:
             continue
-        if angle_diff(ball_move_angle, atan2_deg(op.y - sy, op.x - sx)) > 90.0:
+        if angle_diff(ball_move_angle, player_angle_from_self(f, k, o)) > 90.0:   # always 0 (world.py)
             continue
         if op.goalie:
             if maybe_goalie_catch(f, k, o, fbx, fby, courses, n):

@@ -50,10 +50,17 @@ CATCH_TIME_NEVER = -1000
 NARROW = 0
 NORMAL = 1
 WIDE = 2
+# librcsc SeeState::Timing in a synch-mode server without synch_see (engine/vision.py): no synchronisation,
+# or the phase the agent believes its last see had (0 ms, 50 ms, 22.5 ms after the sense_body)
+SEE_NOSYNCH = 0
+SEE_0_00 = 1
+SEE_50_0 = 2
+SEE_22_5 = 3
+SEE_SYNCHED_START = SEE_22_5
 # a view action a behaviour sets for this cycle (PlayerAgent::setViewAction)
 VA_NONE = 0          # none: the width stays
 VA_TACTICAL = 1      # agent2d View_Tactical
-VA_SYNCH = 2         # librcsc View_Synch (narrow for the HFO agent)
+VA_SYNCH = 2         # librcsc View_Synch (normal after a see timed 0_00, else narrow)
 VA_NORMAL = 3        # View_Normal
 VA_WIDE = 4          # View_Wide
 # a neck action a behaviour sets for this cycle (PlayerAgent::setNeckAction)
@@ -110,6 +117,7 @@ PLAYER = np.dtype([
     ("view_width", "i1"),       # view width (NARROW, NORMAL, WIDE)
     ("see_calls", "i1"),        # rcssserver VisualSenderPlayer's call counter
     ("see_till", "i2"),         # librcsc SeeState::cyclesTillNextSee
+    ("see_timing", "i1"),       # librcsc SeeState::lastTiming (engine/vision.py SEE_*: NOSYNCH, 0_00, 50_0, 22_5)
     ("seen_now", "b1"),         # a see message arrived this cycle before the decision
     ("dir_count", "i1", (DIR_DIVS,)),   # librcsc WorldModel::dirCount: cycles since each direction was seen
     ("chain_ready", "b1"),      # agent2d ActionChainHolder::initialized(): the agent has run DRIBBLE
@@ -242,8 +250,12 @@ class Batch:
         pl["recovery"] = 1.0
         pl["capacity"] = P.STAMINA_CAPACITY
         pl["catch_time"] = CATCH_TIME_NEVER
-        pl["view_width"] = NORMAL          # rcssserver Player() and librcsc SeeState() start normal
-        pl["see_till"] = 100         # SeeState(): M_cycles_till_next_see( 100 )
+        # an HFO agent's see synchronisation in PlayOn (engine/vision.py), at a cycle of phase 0: narrow
+        # view, the server's visual counter at 1, SeeState's timing at 22_5, one cycle to the next see
+        pl["view_width"] = NARROW
+        pl["see_calls"] = 1
+        pl["see_timing"] = SEE_SYNCHED_START
+        pl["see_till"] = 1
         pl["dir_count"] = 10         # WorldModel(): 1000, min(10, count + 1) at the first update
         g = self.game
         g["n_off"] = n_off

@@ -25,13 +25,31 @@ Three things decide the counts, each modelled from its source:
   zeroes its cone for this decision; one after it is counted 1 at the next. The cone is
   the face at the start of the cycle (body + neck, the fullstate values) and the view
   width the server has at the call (``change_view`` acts at once).
+- **The agent's see synchronisation** (librcsc rcsc/player/see_state.cpp ``SeeState``,
+  player_agent.cpp ``adjustSeeSynchSynchMode``, ``preAction``, ``doChangeView``). Before
+  the first trial, with the game stopped, the agent asks for a narrow low-quality view
+  (a see at every call: 3, 3, 2 sees a cycle), recognises that count pattern in a cycle
+  with phase 1, switches to narrow high quality and takes its last see as timed 50 ms
+  after the sense_body (HFO's agents print "see synch." at time [0, 5]). From then on
+  each see moves the timing on (``getNextTiming``: 50_0 -> narrow 22_5 -> narrow 0_00 ->
+  normal 50_0; wide keeps it); ``View_Synch`` asks for normal after a see timed 0_00,
+  narrow otherwise; a view change needs a see this cycle and is refused where the timing
+  makes it illegal (``canChangeViewTo``: narrow after 0_00, normal after 22_5). Left to
+  View_Synch that gives one see per cycle, before every decision, with the widths normal,
+  narrow, narrow; a second see in one cycle (``updateBySee``) or a decision without the
+  expected see (``preAction``: "missed see synch") ends the synchronisation, and in PlayOn
+  it is never made again: View_Synch then asks for narrow (``doTimerSynchView``: a
+  synch-mode server). Real HFO game logs (rcssserver .rcg, always-PASS trials) show the
+  agents synchronised in PlayOn: 48% of the attackers' cycles narrow, 45% normal and 7%
+  wide, normal every third cycle while nothing else asks for a width, and the agents never
+  print "missed see synch". A new field's agents start in that steady pattern, at a cycle
+  of phase 0: narrow view, the server's counter at 1, timing 22_5 (``state.Batch``).
 - **The view width** each cycle, HFO's ``Agent::actionImpl`` default ``View_Tactical``
   (LARG/HFO src/view_tactical.cpp) unless a behaviour sets another: ball (where the
   fastest player reaches it) beyond 40 m wide, beyond 20 m normal, beyond 10 m and more
   than 120 degrees off the next body direction wide; nobody within 5 m of the ball, it
-  beyond 10 m: normal; else ``View_Synch``, which without synch_see and with the server
-  in synch mode asks for narrow (``View_Synch::doTimerSynchView``: the agent's see
-  timing never synchronises, ``SeeState::isSynch`` stays false).
+  beyond 10 m: normal; else ``View_Synch``; every width asked for passes the
+  synchronised agent's ``doChangeView`` test above.
 - **The neck**, turned after the body command, from the next body direction and
   position the command gives (librcsc ``ActionEffector::queuedNext*``): by default
   ``Neck_TurnToBallOrScan``, which under fullstate (ball posCount 0) is
@@ -48,7 +66,8 @@ The goalie's vision is not modelled: nothing the goalie does reads its counts.
 Units: degrees (global directions as librcsc's ``AngleDeg``, [-180, 180]), metres.
 State (player record, :mod:`hfo_sim.engine.state`): ``neck`` (relative to the body,
 -90..90), ``view_width`` (NARROW/NORMAL/WIDE), ``see_calls`` (the server's visual counter),
-``see_till`` (librcsc ``SeeState::cyclesTillNextSee``), ``seen_now`` (a see before this
+``see_till`` (librcsc ``SeeState::cyclesTillNextSee``), ``see_timing`` (``SeeState::lastTiming``),
+``seen_now`` (a see before this
 cycle's decision), ``dir_count`` (72 ints, 0..10), ``chain_ready``
 (``ActionChainHolder::initialized``: the agent has run DRIBBLE once), and the view and
 neck actions a behaviour set this cycle (``view_act``, ``neck_act``, ``neck_thr``,
@@ -70,7 +89,8 @@ from hfo_sim.engine.player_type import dash_dir_rate, dash_rate, effective_turn
 from hfo_sim.engine.shoot import C_TX, C_TY, MAX_COURSES, N_COURSE_FIELDS, best_course, shoot_courses
 from hfo_sim.engine.state import (DIR_DIVS, CMD_DASH, CMD_KICK, CMD_TURN, NA_BALL_OR_SCAN, NA_GOALIE_OR_SCAN,
                                   NA_OFF_INTERCEPT, NA_POINT, NA_RECEIVER, NA_SCAN, NA_TURN_TO_BALL, NARROW,
-                                  NORMAL, SIDE_OFFENSE, VA_NONE, VA_NORMAL, VA_SYNCH, VA_TACTICAL, VA_WIDE, WIDE)
+                                  NORMAL, SEE_0_00, SEE_22_5, SEE_50_0, SEE_NOSYNCH, SIDE_OFFENSE, VA_NONE,
+                                  VA_NORMAL, VA_SYNCH, VA_TACTICAL, VA_WIDE, WIDE)
 from hfo_sim.engine.strategy import wm_ball_inertia_point, wm_ball_velocity
 from hfo_sim.engine.world import (ball_dist_from, exist_kickable_opponent, exist_kickable_teammate, nearest_to_ball,
                                   opponent_goalie, self_kick_rate)
@@ -120,6 +140,86 @@ def visual_call(p):
         p.see_calls = 0
         return True
     return False
+
+
+# --------------------------------------------------------------------------- the agent's see timing
+
+@kernel
+def next_see_timing(timing, width):
+    """SeeState::getNextTiming (high quality): the timing a see of this width moves the agent's estimate to."""
+    if timing == SEE_0_00:
+        return SEE_0_00 if width == WIDE else (SEE_50_0 if width == NORMAL else SEE_NOSYNCH)
+    if timing == SEE_50_0:
+        return SEE_50_0 if width == WIDE else (SEE_0_00 if width == NORMAL else SEE_22_5)
+    if timing == SEE_22_5:
+        return SEE_22_5 if width == WIDE else (SEE_NOSYNCH if width == NORMAL else SEE_0_00)
+    return SEE_NOSYNCH
+
+
+@kernel
+def see_cycles_for_width(timing, width, current):
+    """SeeState::setViewMode without synch_see: cycles till the next see for ``width`` (``current`` when it keeps them).
+
+    After a see timed 0_00: wide 3, normal 1 (narrow is illegal there); 50_0: wide 3,
+    normal 2, narrow 1; 22_5: wide 3, narrow 1 (normal illegal); not synchronised: kept.
+    """
+    if width == WIDE and timing != SEE_NOSYNCH:
+        return 3
+    if timing == SEE_0_00:
+        return 1 if width == NORMAL else current
+    if timing == SEE_50_0:
+        return 2 if width == NORMAL else 1
+    if timing == SEE_22_5:
+        return 1 if width == NARROW else current
+    return current
+
+
+@kernel
+def see_arrives(f, k, first):
+    """A see message reaches attacker k: SeeState::updateBySee, and WorldModel::updateAfterSee for the first of a cycle.
+
+    A second see in one cycle only breaks the synchronisation. The first zeroes the
+    counts of its cone and, when synchronised, moves the timing on (after resetting the
+    cycles till the next see through setViewMode, as updateBySee does when they were
+    still counting).
+    """
+    p = f.pl[k]
+    if not first:
+        p.see_timing = SEE_NOSYNCH
+        return
+    update_dir_count(f, k, p.body + p.neck, view_angle(p.view_width))
+    if p.see_timing != SEE_NOSYNCH:
+        if p.see_till > 0:
+            p.see_till = see_cycles_for_width(p.see_timing, p.view_width, 0)
+        p.see_timing = next_see_timing(p.see_timing, p.view_width)
+
+
+@kernel
+def view_synch(p):
+    """librcsc View_Synch for the HFO agent: normal after a see it timed 0_00, else narrow.
+
+    Not synchronised, ``doTimerSynchView`` asks for narrow because the server runs in
+    synch mode.
+    """
+    return NORMAL if p.see_timing == SEE_0_00 else NARROW
+
+
+@kernel
+def change_view(p, want, current):
+    """PlayerAgent::doChangeView: the width left queued when a view action asks for ``want``.
+
+    Synchronised, the change needs a see this cycle (``SeeState::canChangeViewTo``),
+    and narrow is refused after a see timed 0_00, normal after one timed 22_5. In PlayOn
+    an agent out of synchronisation may always change.
+    """
+    if p.see_timing != SEE_NOSYNCH:
+        if not p.seen_now:
+            return current
+        if want == NARROW and p.see_timing == SEE_0_00:
+            return current
+        if want == NORMAL and p.see_timing == SEE_22_5:
+            return current
+    return want
 
 
 # --------------------------------------------------------------------------- the counts
@@ -213,9 +313,11 @@ def vision_sense(f):
             p.see_till -= 1            # SeeState::setNewCycle
         p.seen_now = False
         for _ in range(pre):
-            if visual_call(p) and not p.seen_now:
-                update_dir_count(f, k, p.body + p.neck, view_angle(p.view_width))
+            if visual_call(p):
+                see_arrives(f, k, not p.seen_now)
                 p.seen_now = True
+        if p.see_timing != SEE_NOSYNCH and p.see_till == 0 and not p.seen_now:
+            p.see_timing = SEE_NOSYNCH     # PlayerAgent::preAction: "missed see synch. action without see"
 
 
 @kernel
@@ -293,21 +395,23 @@ def view_tactical(f, k, nx, ny, nb, bx, by):
         opp_dist = math.sqrt((f.pl[j].x - f.ball.x) ** 2 + (f.pl[j].y - f.ball.y) ** 2)
     if mate_dist > 5.0 and opp_dist > 5.0 and ball_dist > 10.0 and ball_dist_from(f, k) > 10.0:
         return NORMAL
-    return NARROW                      # View_Synch -> doTimerSynchView: server synch mode -> narrow
+    return view_synch(f.pl[k])
 
 
 @kernel
 def view_width_of(f, k, act, current, nx, ny, nb, bx, by):
-    """The width a view action leaves queued (``current`` if it asks for none)."""
+    """The width a view action leaves queued (``current`` if it asks for none or may not change it)."""
     if act == VA_TACTICAL:
-        return view_tactical(f, k, nx, ny, nb, bx, by)
-    if act == VA_SYNCH:
-        return NARROW
-    if act == VA_NORMAL:
-        return NORMAL
-    if act == VA_WIDE:
-        return WIDE
-    return current
+        want = view_tactical(f, k, nx, ny, nb, bx, by)
+    elif act == VA_SYNCH:
+        want = view_synch(f.pl[k])
+    elif act == VA_NORMAL:
+        want = NORMAL
+    elif act == VA_WIDE:
+        want = WIDE
+    else:
+        return current
+    return change_view(f.pl[k], want, current)
 
 
 # --------------------------------------------------------------------------- neck actions
@@ -533,12 +637,24 @@ def ball_and_player(f, k, w, nx, ny, nb, bx, by, j):
 
 
 @kernel
+def _queued_next_see_cycles(timing, w):
+    """ActionEffector::queuedNextSeeCycles once cyclesTillNextSee is 0: by the last see's timing and the queued width."""
+    if w == WIDE:
+        return 3
+    if timing == SEE_0_00:
+        return 1 if w == NORMAL else 3
+    if timing == SEE_22_5:
+        return 1 if w == NARROW else 3
+    return 1 if w == NARROW else 2
+
+
+@kernel
 def can_see_with_turn_neck(f, k, w, nx, ny, nb, tx, ty, angle_buf):
     """ActionEffector::queuedNextCanSeeWithTurnNeck: a see next cycle, and the point within the neck's reach."""
     p = f.pl[k]
     see_cycle = p.see_till
     if see_cycle <= 0:
-        see_cycle = 1 if w == NARROW else (2 if w == NORMAL else 3)
+        see_cycle = _queued_next_see_cycles(p.see_timing, w)
     if see_cycle > 1:
         return False
     target = normalize_angle(atan2_deg(ty - ny, tx - nx) - nb)
@@ -696,9 +812,9 @@ def vision_act(f, k):
     w = view_width_of(f, k, p.view_act, p.view_width, nx, ny, nb, bx, by)
     turns, moment, w = neck_moment(f, k, w, nx, ny, nb, bx, by)
     if p.seen_now:
-        p.see_till = 1 if w == NARROW else (2 if w == NORMAL else 3)
+        p.see_till = see_cycles_for_width(p.see_timing, w, p.see_till)
     p.view_width = w
-    if visual_call(p) and not p.seen_now:        # PlayerAgent::analyzeSee: one world update per cycle
-        update_dir_count(f, k, p.body + p.neck, view_angle(p.view_width))
+    if visual_call(p):                           # counted 1 at the next decision
+        see_arrives(f, k, not p.seen_now)
     if turns:
         p.neck = turned_neck(p.neck, moment)

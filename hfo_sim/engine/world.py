@@ -47,6 +47,23 @@ def ball_angle_from(f, k):
 
 
 @kernel
+def player_angle_from_self(f, k, j):
+    """What librcsc's ``PlayerObject::angleFromSelf()`` returns for player j seen by k: always 0 degrees.
+
+    ``PlayerObject`` (rcsc/player/player_object.h) declares its own ``M_angle_from_self``,
+    which hides the member of the same name in ``AbstractPlayerObject``; ``updateSelfBallRelated``
+    writes the hiding one, while ``angleFromSelf()``, defined only in AbstractPlayerObject,
+    reads the hidden one, left at the 0.0 its constructor gives. (``distFromSelf()`` is not
+    affected: PlayerObject declares no distance of its own.) Measured on HFO built from
+    source: its agents make direct passes to teammates 135 degrees behind them, which the
+    back-pass test of ``Force_Pass::create_direct_pass`` would forbid with the true angle.
+    The ball's ``angleFromSelf`` (BallObject's own member) is the true direction:
+    :func:`ball_angle_from`.
+    """
+    return 0.0
+
+
+@kernel
 def is_kickable(f, k):
     """SelfObject::isKickable under fullstate: the ball within kickable_area - 0.055 = 1.03 m."""
     return ball_dist_from(f, k) <= P.SELF_KICKABLE_AREA

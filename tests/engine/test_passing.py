@@ -109,6 +109,30 @@ def test_verify_direct_pass_rejects_an_opponent_on_the_line():
     assert not PS.verify_direct_pass(f, 0, 20.0, 0.0, 9.4, 0.0, 2.1)
 
 
+def test_angle_from_self_is_zero_so_back_passes_are_direct_routes():
+    """librcsc's PlayerObject::angleFromSelf() is always 0 (a hidden member, engine/world.py), so the
+    back-pass test of create_direct_pass never rejects: a teammate 10 m behind the passer and 8 m
+    to its side (141 degrees off +x, behind the x + 5 line) gets the three direct routes."""
+    B = scene(mates=((2.0, 6.0),))
+    routes = routes_of(B)
+    direct = routes[routes[:, PS.R_TYPE] == PS.DIRECT]
+    assert len(direct) == 3
+    # with the opponents ignored for passes more than 100 degrees off +x, a defender on the line
+    # does not stop it either (verify_direct_pass reads the same angle)
+    B2 = scene(mates=((2.0, 6.0),), defenders=((45.0, 20.0), (7.0, 2.6)))
+    assert (routes_of(B2)[:, PS.R_TYPE] == PS.DIRECT).sum() == 3
+
+
+def test_verify_direct_pass_ignores_opponents_for_passes_beyond_100_degrees():
+    B = scene(defenders=((9.0, 0.3),))
+    f = B.field(0)
+    # an opponent just behind the ball on the line of a pass toward -x (180 degrees): ignored
+    assert PS.verify_direct_pass(f, 0, 1.0, 0.0, 9.6, 180.0, 2.0)
+    # the same opponent on a forward pass's line is not
+    B.players[0, 3]["x"] = 13.0
+    assert not PS.verify_direct_pass(f, 0, 20.0, 0.0, 9.4, 0.0, 2.1)
+
+
 # --------------------------------------------------------------------------- doPassTo
 
 def test_do_pass_to_kicks_toward_the_receiver_at_the_computed_speed():

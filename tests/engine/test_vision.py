@@ -4,7 +4,8 @@ import numpy as np
 
 from hfo_sim.engine import passing as PS
 from hfo_sim.engine import vision as V
-from hfo_sim.engine.state import DIR_DIVS, NARROW, NORMAL, VA_NONE, WIDE, Batch
+from hfo_sim.engine.state import (DIR_DIVS, NARROW, NORMAL, SEE_0_00, SEE_22_5, SEE_50_0, SEE_NOSYNCH, VA_NONE,
+                                  VA_SYNCH, WIDE, Batch)
 
 from tests.engine.test_passing import routes_of, scene
 
@@ -19,11 +20,79 @@ def field(x=0.0, y=0.0, body=0.0):
     return B
 
 
-def test_a_new_agent_has_seen_nothing_and_views_normal():
+def test_a_new_agent_has_seen_nothing_and_is_see_synchronised():
+    """Before the first trial an HFO agent synchronises its sees (librcsc adjustSeeSynchSynchMode): a new
+    field's agents start from the state that leaves at a cycle with server_time % 3 == 0."""
     B = field()
     p = B.players[0, 0]
-    assert (p["dir_count"] == 10).all() and p["view_width"] == NORMAL and p["neck"] == 0.0
-    assert p["see_till"] == 100
+    assert (p["dir_count"] == 10).all() and p["neck"] == 0.0
+    assert p["view_width"] == NARROW and p["see_calls"] == 1 and p["see_timing"] == SEE_22_5 and p["see_till"] == 1
+
+
+def test_next_see_timing_is_the_source_table():
+    # SeeState::getNextTiming: 0_00 -> normal 50_0, wide 0_00, narrow lost; 50_0 -> normal 0_00, narrow 22_5;
+    # 22_5 -> narrow 0_00, normal lost; not synchronised stays so
+    T = V.next_see_timing
+    assert (T(SEE_0_00, NORMAL), T(SEE_0_00, WIDE), T(SEE_0_00, NARROW)) == (SEE_50_0, SEE_0_00, SEE_NOSYNCH)
+    assert (T(SEE_50_0, NORMAL), T(SEE_50_0, WIDE), T(SEE_50_0, NARROW)) == (SEE_0_00, SEE_50_0, SEE_22_5)
+    assert (T(SEE_22_5, NORMAL), T(SEE_22_5, WIDE), T(SEE_22_5, NARROW)) == (SEE_NOSYNCH, SEE_22_5, SEE_0_00)
+    assert T(SEE_NOSYNCH, NARROW) == SEE_NOSYNCH
+
+
+def test_a_synchronised_agent_changes_its_view_only_as_canChangeViewTo_allows():
+    B = field()
+    p = B.players[0, 0]
+    p["seen_now"] = False                       # no see this cycle: no change at all
+    assert V.change_view(p, WIDE, NARROW) == NARROW
+    p["seen_now"] = True
+    p["see_timing"] = SEE_0_00                  # narrow is illegal after a see timed 0_00
+    assert V.change_view(p, NARROW, NORMAL) == NORMAL and V.change_view(p, WIDE, NORMAL) == WIDE
+    p["see_timing"] = SEE_22_5                  # normal is illegal after 22_5
+    assert V.change_view(p, NORMAL, NARROW) == NARROW and V.change_view(p, WIDE, NARROW) == WIDE
+    p["see_timing"] = SEE_50_0
+    assert V.change_view(p, NORMAL, NARROW) == NORMAL and V.change_view(p, NARROW, NORMAL) == NARROW
+    p["see_timing"] = SEE_NOSYNCH               # out of synchronisation, in PlayOn: always
+    p["seen_now"] = False
+    assert V.change_view(p, NORMAL, NARROW) == NORMAL
+
+
+def test_view_synch_keeps_one_see_a_cycle_normal_every_third():
+    """From the start state, View_Synch every cycle (hand-traced through the server's counter):
+    server_time 0: call 2 of 2 sees before the decision (timing 22_5 -> 0_00), so normal (interval 4);
+    1: calls 3, 4: the see at 4 (0_00 -> 50_0), narrow; 2: call 2 sees (50_0 -> 22_5), narrow; and so
+    on: one see per cycle, always before the decision, widths normal, narrow, narrow at the decisions,
+    the face direction seen at every decision."""
+    B = field()
+    p = B.players[0, 0]
+    widths, seen, counts = [], [], []
+    for _ in range(9):
+        f = B.field(0)
+        V.vision_sense(f)
+        seen.append(bool(p["seen_now"]))
+        counts.append(int(p["dir_count"][35]))
+        p["view_act"] = VA_SYNCH
+        p["neck_act"] = 0
+        V.vision_act(f, 0)
+        widths.append(int(p["view_width"]))
+    assert widths == [NORMAL, NARROW, NARROW] * 3
+    assert seen == [True] * 9 and counts == [0] * 9
+    assert p["see_timing"] == SEE_22_5
+
+
+def test_a_second_see_in_a_cycle_or_a_missed_one_breaks_the_synchronisation():
+    B = field()
+    p = B.players[0, 0]
+    f = B.field(0)
+    V.see_arrives(f, 0, True)
+    assert p["see_timing"] == SEE_0_00          # 22_5 + a narrow see
+    V.see_arrives(f, 0, False)                  # SeeState::updateBySee: same cycle, again
+    assert p["see_timing"] == SEE_NOSYNCH
+    B = field()
+    p = B.players[0, 0]
+    p["see_till"] = 0
+    p["see_calls"] = -100                       # no see before this decision
+    V.vision_sense(B.field(0))
+    assert not p["seen_now"] and p["see_timing"] == SEE_NOSYNCH   # PlayerAgent::preAction: missed see synch
 
 
 def test_dir_index_is_the_source_formula():
@@ -94,12 +163,17 @@ def test_see_timing_follows_the_server_timer_by_view_width():
     12 fall before a decision (cycles 0, 1, 3, 4). Normal: calls 4 and 12 (cycles 1, 4); 8 and 16 come
     after the decisions of cycles 2 and 5. Wide: only calls 8, 16 and 24, each after a decision, so the
     face direction counts 10, 10, 10, then 1, 2, 3, 1, 2, 3."""
+    def unsynchronised():
+        B = field()
+        B.players[0, 0]["see_timing"] = SEE_NOSYNCH
+        B.players[0, 0]["see_calls"] = 0
+        return B
     for width, expect in ((NARROW, [True, True, False, True, True, False]),
                           (NORMAL, [False, True, False, False, True, False])):
-        B = field()
+        B = unsynchronised()
         B.players[0, 0]["view_width"] = width
         assert [cycle(B)[0] for _ in range(6)] == expect
-    B = field()
+    B = unsynchronised()
     B.players[0, 0]["view_width"] = WIDE
     out = [cycle(B) for _ in range(9)]
     assert [s for s, _ in out] == [False] * 9
