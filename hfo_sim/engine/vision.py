@@ -40,8 +40,8 @@ Three things decide the counts, each modelled from its source:
   expected see (``preAction``: "missed see synch") ends the synchronisation, and in PlayOn
   it is never made again: View_Synch then asks for narrow (``doTimerSynchView``: a
   synch-mode server). Real HFO game logs (rcssserver .rcg, always-PASS trials) show the
-  agents synchronised in PlayOn: 48% of the attackers' cycles narrow, 45% normal and 7%
-  wide, normal every third cycle while nothing else asks for a width, and the agents never
+  agents synchronised in PlayOn: 50% of the attackers' cycles narrow, 46% normal and 4%
+  wide (300 trials), normal every third cycle while nothing else asks for a width, and the agents never
   print "missed see synch". A new field's agents start in that steady pattern, at a cycle
   of phase 0: narrow view, the server's counter at 1, timing 22_5 (``state.Batch``).
 - **The view width** each cycle, HFO's ``Agent::actionImpl`` default ``View_Tactical``
