@@ -638,14 +638,14 @@ def ball_and_player(f, k, w, nx, ny, nb, bx, by, j):
 
 @kernel
 def _queued_next_see_cycles(timing, w):
-    """ActionEffector::queuedNextSeeCycles once cyclesTillNextSee is 0: by the last see's timing and the queued width."""
-    if w == WIDE:
-        return 3
-    if timing == SEE_0_00:
-        return 1 if w == NORMAL else 3
-    if timing == SEE_22_5:
-        return 1 if w == NARROW else 3
-    return 1 if w == NARROW else 2
+    """ActionEffector::queuedNextSeeCycles once cyclesTillNextSee is 0: by the last see's timing and the queued width.
+
+    Synchronised, setViewMode's table with 3 where that table keeps the count; not
+    synchronised, 1, 2 or 3 for narrow, normal or wide.
+    """
+    if timing == SEE_NOSYNCH:
+        return 1 if w == NARROW else (2 if w == NORMAL else 3)
+    return see_cycles_for_width(timing, w, 3)
 
 
 @kernel

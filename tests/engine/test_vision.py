@@ -39,6 +39,15 @@ def test_next_see_timing_is_the_source_table():
     assert T(SEE_NOSYNCH, NARROW) == SEE_NOSYNCH
 
 
+def test_queued_next_see_cycles_is_the_source_table():
+    # ActionEffector::queuedNextSeeCycles once cyclesTillNextSee is 0, every timing and width
+    want = {(SEE_0_00, WIDE): 3, (SEE_0_00, NORMAL): 1, (SEE_0_00, NARROW): 3,
+            (SEE_50_0, WIDE): 3, (SEE_50_0, NORMAL): 2, (SEE_50_0, NARROW): 1,
+            (SEE_22_5, WIDE): 3, (SEE_22_5, NORMAL): 3, (SEE_22_5, NARROW): 1,
+            (SEE_NOSYNCH, WIDE): 3, (SEE_NOSYNCH, NORMAL): 2, (SEE_NOSYNCH, NARROW): 1}
+    assert {k: V._queued_next_see_cycles(*k) for k in want} == want
+
+
 def test_a_synchronised_agent_changes_its_view_only_as_canChangeViewTo_allows():
     B = field()
     p = B.players[0, 0]
