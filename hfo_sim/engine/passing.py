@@ -320,7 +320,8 @@ def create_direct_pass(f, k, r, routes, n):
 
     Receiver inside the pitch less 3 m, 6 to 40 m from the kicker and not deep in our half.
     (The source's back-pass test reads the receiver's ``angleFromSelf()``, always 0 in librcsc:
-    within 40 degrees, so it never rejects; :func:`hfo_sim.engine.world.player_angle_from_self`.) The first speed makes the ball arrive at the receiver's predicted position with
+    within 40 degrees, so it never rejects; :func:`hfo_sim.engine.world.player_angle_from_self`.)
+    The first speed makes the ball arrive at the receiver's predicted position with
     1.5 m/cycle (less if that needs more than 3.0). Then the same with first speed * decay at
     the receiver's distance, the angle turned by +/- the angle the kickable area subtends.
     """

@@ -55,8 +55,9 @@ def player_angle_from_self(f, k, j):
     writes the hiding one, while ``angleFromSelf()``, defined only in AbstractPlayerObject,
     reads the hidden one, left at the 0.0 its constructor gives. (``distFromSelf()`` is not
     affected: PlayerObject declares no distance of its own.) Measured on HFO built from
-    source: its agents make direct passes to teammates 135 degrees behind them, which the
-    back-pass test of ``Force_Pass::create_direct_pass`` would forbid with the true angle.
+    source: in 100 always-PASS trials its agents made direct passes to 1,345 receivers, every
+    one behind the line (x < kicker + 5, 40 degrees or more off +x) where the back-pass test
+    of ``Force_Pass::create_direct_pass`` would refuse them with the true angle.
     The ball's ``angleFromSelf`` (BallObject's own member) is the true direction:
     :func:`ball_angle_from`.
     """
